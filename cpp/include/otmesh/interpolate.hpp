@@ -1,0 +1,17 @@
+#pragma once
+/// \file interpolate.hpp
+/// Cubic (four-point Lagrange) interpolation of grid functions from one uniform grid to another
+/// over the same domain, honouring each axis' boundary condition (even reflection on Neumann
+/// ends, wrap on periodic axes). Fourth order for smooth data; used by nested iteration.
+
+#include <vector>
+
+#include "otmesh/grid.hpp"
+
+namespace otmesh {
+
+/// Interpolate `values` (unknowns of `from`) to the unknowns of `to`.
+std::vector<double> interpolate_cubic(const Grid& from, const std::vector<double>& values,
+                                      const Grid& to);
+
+}  // namespace otmesh
