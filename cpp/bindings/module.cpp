@@ -1,0 +1,9 @@
+// otmesh._core: the compiled core. The Python package validates user input before calling it.
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "otmesh compiled core: grids, densities and the Monge-Ampere Newton-multigrid solver";
+    otmesh_bind::bind_grid(m);
+    otmesh_bind::bind_density(m);
+    otmesh_bind::bind_solver(m);
+}

@@ -1,0 +1,33 @@
+"""otmesh: r-adaptive meshes by optimal transport.
+
+Given a density (monitor function) rho > 0 on a rectangle, :func:`solve` computes the mesh that
+equidistributes rho while staying as close as possible to the uniform grid: the image of the grid
+under x = grad P, where P solves the Monge-Ampere equation rho(grad P) det Hess P = theta
+(Budd, Russell & Walsh, *The Geometry of r-Adaptive Meshes Generated Using Optimal Transport
+Methods*).
+
+Examples
+--------
+>>> import otmesh
+>>> rho = otmesh.densities.ring(alpha1=10, alpha2=200, a=0.25)
+>>> m = otmesh.solve(rho, n=61, domain=((-0.5, 0.5), (-0.5, 0.5)), bc="neumann")
+>>> m.converged, m.x.shape
+(True, (61, 61))
+"""
+
+from . import densities
+from .analysis import jacobian, skewness
+from .errors import ConvergenceError
+from .solver import MeshResult, solve
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ConvergenceError",
+    "MeshResult",
+    "densities",
+    "jacobian",
+    "skewness",
+    "solve",
+    "__version__",
+]

@@ -1,0 +1,223 @@
+"""The ``otmesh`` command line: ``otmesh mesh ...`` computes and saves a mesh."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from . import densities
+from .errors import ConvergenceError
+
+DENSITIES = {
+    # name: (help, default domain, default bc)
+    "ring": ("1 + alpha1 sech^2(alpha2 (R^2 - a^2)) (rho_sech, section 4.2)", ((-0.5, 0.5), (-0.5, 0.5)), "neumann"),
+    "blowup": ("the ring with a = 0 (defaults alpha1 = 50, alpha2 = 100)", ((-0.5, 0.5), (-0.5, 0.5)), "neumann"),
+    "shock": ("periodic linear shock of section 3.2.1 (alpha, beta, direction)", ((0.0, 1.0), (0.0, 1.0)), "periodic"),
+    "two-shocks": ("two orthogonal shocks of section 3.2.2", ((0.0, 1.0), (0.0, 1.0)), "periodic"),
+    "sinusoid": ("sinusoidal feature of section 5.1 (alpha1, alpha2, amplitude)", ((-0.5, 0.5), (-0.5, 0.5)), "periodic,neumann"),
+    "front": ("single planar front 1 + alpha sech^2(beta (x - 1/2))", ((0.0, 1.0), (0.0, 1.0)), "neumann"),
+    "uniform": ("rho = 1 (the identity map)", ((0.0, 1.0), (0.0, 1.0)), "neumann"),
+}
+
+EPILOG = """examples:
+  otmesh mesh --density ring --alpha1 10 --alpha2 200 --a 0.25 --n 60 --bc neumann --out ring.npz
+  otmesh mesh --density blowup --n 129 --plot blowup.png
+  otmesh mesh --density shock --alpha 50 --direction 1 1 --n 64 --bc periodic --out shock.npz
+  otmesh mesh --density sinusoid --alpha1 50 --alpha2 50 --n 60 --bc periodic,neumann
+
+The .npz file holds x, y (nx, ny) physical nodes, xi, eta, phi, theta, theta_h and the residual
+history; read it with numpy.load(path) or otmesh.io.load_npz(path).
+"""
+
+
+def _density_from_args(a) -> densities.Density:
+    name = a.density
+    if name == "ring":
+        return densities.ring(_or(a.alpha1, 10.0), _or(a.alpha2, 200.0), _or(a.a, 0.25), a.centre)
+    if name == "blowup":
+        return densities.blowup(_or(a.alpha1, 50.0), _or(a.alpha2, 100.0), a.centre)
+    if name == "shock":
+        al = _or(a.alpha, 50.0)
+        return densities.linear_shock(al, _or(a.beta, al), direction=tuple(a.direction or (1, 1)))
+    if name == "two-shocks":
+        s1 = densities.linear_shock(_or(a.alpha, 50.0), _or(a.beta, 50.0), direction=(1, 1))
+        s2 = densities.linear_shock(10.0, 25.0, direction=(1, -1))
+        return densities.product(s1, s2)
+    if name == "sinusoid":
+        return densities.sinusoid(_or(a.alpha1, 20.0), _or(a.alpha2, 100.0), _or(a.amplitude, 0.2))
+    if name == "front":
+        return densities.front(_or(a.alpha, 10.0), _or(a.beta, 40.0), normal=(1.0, 0.0), offset=0.5)
+    return densities.constant(1.0)
+
+
+def _or(value, default):
+    return default if value is None else value
+
+
+class _Progress:
+    """A one-line progress bar on stderr: grid, Newton step, residual, estimated time left."""
+
+    def __init__(self, stream, sizes):
+        self.stream = stream
+        self.t0 = time.perf_counter()
+        total = float(sum(sizes))
+        self.before = [sum(sizes[:k]) / total for k in range(len(sizes))]
+        self.share = [s / total for s in sizes]
+        self.sizes = sizes
+
+    def __call__(self, level, nlevels, iteration, residual):
+        # each grid's share of the work is its size; within a grid assume ~4 Newton steps
+        frac = self.before[level] + self.share[level] * min(iteration / 4.0, 0.95)
+        elapsed = time.perf_counter() - self.t0
+        left = elapsed * (1 - frac) / frac if frac > 0.02 else float("nan")
+        width = 24
+        done = int(round(width * frac))
+        bar = "#" * done + "-" * (width - done)
+        eta = f"{left:5.1f}s left" if left == left else "  ...     "
+        self.stream.write(
+            f"\r[{bar}] grid {level + 1}/{nlevels} step {iteration:2d} max|F| {residual:8.2e} {eta}"
+        )
+        self.stream.flush()
+
+    def close(self):
+        self.stream.write("\r" + " " * 79 + "\r")
+        self.stream.flush()
+
+
+def _parse_bc(text):
+    parts = [p.strip() for p in text.split(",")]
+    return parts[0] if len(parts) == 1 else tuple(parts)
+
+
+def _mesh(a) -> int:
+    from . import io
+    from .solver import _make_grid, solve
+
+    info = DENSITIES[a.density]
+    domain = info[1] if a.domain is None else ((a.domain[0], a.domain[1]), (a.domain[2], a.domain[3]))
+    bc = _parse_bc(a.bc or info[2])
+    n = a.n[0] if len(a.n) == 1 else tuple(a.n)
+    rho = _density_from_args(a)
+    show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
+    progress = None
+    if show:
+        from ._core import NewtonOptions
+        from ._core import Grid  # noqa: F401  (sizes of the nested grids below)
+
+        grid, _, _ = _make_grid(n, domain, bc)
+        opt = NewtonOptions()
+        opt.coarsest_cells = a.coarsest
+        sizes = _nested_sizes(grid, opt)
+        progress = _Progress(sys.stderr, sizes)
+    try:
+        m = solve(
+            rho, n=n, domain=domain, bc=bc, rtol=a.rtol, max_iterations=a.max_iterations,
+            progress=progress, coarsest=a.coarsest, check=False,
+        )
+    finally:
+        if progress is not None:
+            progress.close()
+    if a.out:
+        io.save_npz(m, a.out)
+    if a.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from .plotting import plot_mesh
+
+        fig, ax = plt.subplots(figsize=(6, 6))
+        plot_mesh(m, ax=ax, every=max(1, m.shape[0] // 120))
+        ax.set_title(f"{a.density}: {m.shape[0]} x {m.shape[1]} nodes")
+        fig.savefig(a.plot, dpi=150, bbox_inches="tight")
+        plt.close(fig)
+    state = "converged" if m.converged else f"NOT converged ({m.status})"
+    print(
+        f"{a.density} {m.shape[0]}x{m.shape[1]} bc={','.join(m.bc)}: {state}, "
+        f"{m.iterations} Newton steps on the finest grid, max|F| = {m.residual:.2e}, "
+        f"theta = {m.theta:.6g}, {m.seconds:.3f} s, min cell area = {m.min_cell_area:.3e}"
+        + (f", saved {a.out}" if a.out else "")
+        + (f", plot {a.plot}" if a.plot else "")
+    )
+    if not m.converged:
+        print(f"otmesh: {m.message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _nested_sizes(grid, opt):
+    # mirror of nested_grids() in C++: halve the cells of each axis while >= coarsest
+    sizes = []
+    nx, ny = grid.x.n, grid.y.n
+    dims = [(nx, ny)]
+    while True:
+        cx, cy = dims[-1][0] - 1, dims[-1][1] - 1
+        hx, hy = (cx + 1) // 2, (cy + 1) // 2
+        nxt = (hx + 1 if hx >= opt.coarsest_cells else cx + 1, hy + 1 if hy >= opt.coarsest_cells else cy + 1)
+        if nxt == dims[-1]:
+            break
+        dims.append(nxt)
+    for d in reversed(dims):
+        sizes.append(d[0] * d[1])
+    return sizes
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="otmesh",
+        description="r-adaptive meshes by optimal transport (Monge-Ampere equation).",
+    )
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    mp = sub.add_parser(
+        "mesh",
+        help="compute the mesh for a density and save it",
+        description="Compute the optimal-transport mesh for a built-in density; print a one-line "
+        "summary (iterations, residual, time, min cell area) and optionally save it (.npz) and plot it.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    mp.add_argument(
+        "--density", default="ring", choices=list(DENSITIES),
+        help="density family: " + "; ".join(f"{k}: {v[0]}" for k, v in DENSITIES.items()),
+    )
+    g = mp.add_argument_group("density parameters (defaults depend on --density)")
+    g.add_argument("--alpha1", type=float, help="feature height (ring, blowup, sinusoid)")
+    g.add_argument("--alpha2", type=float, help="feature sharpness (ring, blowup, sinusoid)")
+    g.add_argument("--a", type=float, help="ring radius (ring)")
+    g.add_argument("--centre", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"), help="feature centre (ring, blowup)")
+    g.add_argument("--alpha", type=float, help="shock height (shock, front)")
+    g.add_argument("--beta", type=float, help="shock sharpness (shock, front); default alpha")
+    g.add_argument("--direction", type=int, nargs=2, metavar=("P", "Q"), help="lattice direction of the shock normal (shock)")
+    g.add_argument("--amplitude", type=float, help="amplitude of the sine (sinusoid)")
+    s = mp.add_argument_group("grid and solver")
+    s.add_argument("--n", type=int, nargs="+", default=[61], metavar="N", help="nodes per axis (one value, or NX NY); default 61")
+    s.add_argument("--bc", help="neumann, periodic, or a pair for x,y such as periodic,neumann")
+    s.add_argument("--domain", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"), help="the rectangle (default depends on --density)")
+    s.add_argument("--rtol", type=float, default=1e-10, help="target max |F| (default 1e-10)")
+    s.add_argument("--max-iterations", type=int, default=50, help="Newton steps per grid (default 50)")
+    s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
+    o = mp.add_argument_group("output")
+    o.add_argument("--out", help="save the mesh to this .npz file")
+    o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...)")
+    o.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    a = parser.parse_args(argv)
+    if a.command is None:
+        parser.print_help()
+        return 2
+    if len(a.n) not in (1, 2):
+        parser.error("--n takes one value or two (NX NY)")
+    try:
+        return _mesh(a)
+    except (ValueError, TypeError) as e:
+        parser.exit(2, f"otmesh: error: {e}\n")
+    except ConvergenceError as e:  # pragma: no cover - check=False above
+        print(f"otmesh: {e}", file=sys.stderr)
+        return 1
+    return 0
