@@ -112,6 +112,7 @@ void otmesh_bind::bind_solver(py::module_& m) {
             d["message"] = r.message;
             d["min_cell_area"] = r.min_cell_area;
             d["min_det"] = r.min_det;
+            d["rounding_level"] = r.rounding_level;
             py::list levels;
             for (const auto& L : r.levels) {
                 py::dict l;

@@ -24,11 +24,13 @@ void grid_derivatives(const Grid& g, const double* f, double* fx, double* fy, do
         for (int j = 0; j < my; ++j) {
             const int jm = g.y.prev(j), jp = g.y.next(j);
             const std::size_t k = std::size_t(i) * my + j;
+            // nested differences: each subtraction of close values is exact (Sterbenz), so the
+            // rounding error is eps |first differences|, not eps |f|
             fx[k] = (rp[j] - rm[j]) * i2hx;
             fy[k] = (r0[jp] - r0[jm]) * i2hy;
-            fxx[k] = (rp[j] - 2.0 * r0[j] + rm[j]) * ihx2;
-            fyy[k] = (r0[jp] - 2.0 * r0[j] + r0[jm]) * ihy2;
-            fxy[k] = (rp[jp] - rp[jm] - rm[jp] + rm[jm]) * i4hxy;
+            fxx[k] = ((rp[j] - r0[j]) - (r0[j] - rm[j])) * ihx2;
+            fyy[k] = ((r0[jp] - r0[j]) - (r0[j] - r0[jm])) * ihy2;
+            fxy[k] = ((rp[jp] - rp[jm]) - (rm[jp] - rm[jm])) * i4hxy;
         }
     }
 }
@@ -81,6 +83,15 @@ void MADiscretization::evaluate(const double* phi, bool gradient, MAState& st) c
     st.j22.resize(n);
     grid_derivatives(grid_, phi, st.x.data(), st.y.data(), st.j11.data(), st.j12.data(),
                      st.j22.data());
+    if (!base_[0].empty()) {
+        for (std::size_t k = 0; k < n; ++k) {
+            st.x[k] += base_[0][k];
+            st.y[k] += base_[1][k];
+            st.j11[k] += base_[2][k];
+            st.j12[k] += base_[3][k];
+            st.j22[k] += base_[4][k];
+        }
+    }
     double min_det = std::numeric_limits<double>::infinity(), min_j11 = min_det;
 #pragma omp parallel for schedule(static) reduction(min : min_det, min_j11) if (n > 65536)
     for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
@@ -156,6 +167,18 @@ void MADiscretization::linearize(const MAState& st, double t, Stencil9& L) const
         c[8][k] = a12 * i2hxy;                 // (+1,+1)
     }
     L.fold();
+}
+
+void MADiscretization::set_base(const std::vector<double>& phi_ref) {
+    const std::size_t n = grid_.size();
+    if (phi_ref.empty()) {
+        for (auto& b : base_) b.clear();
+        return;
+    }
+    if (phi_ref.size() != n) throw std::invalid_argument("set_base: size does not match the grid");
+    for (auto& b : base_) b.resize(n);
+    grid_derivatives(grid_, phi_ref.data(), base_[0].data(), base_[1].data(), base_[2].data(),
+                     base_[3].data(), base_[4].data());
 }
 
 double MADiscretization::max_admissible_step(const MAState& st, const double* delta) const {

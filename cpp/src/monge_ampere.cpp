@@ -22,6 +22,7 @@ std::string to_string(SolveStatus s) {
         case SolveStatus::LineSearchFailed: return "line_search_failed";
         case SolveStatus::ContinuationFailed: return "continuation_failed";
         case SolveStatus::NotAdmissible: return "not_admissible";
+        case SolveStatus::Stagnated: return "stagnated";
     }
     return "unknown";
 }
@@ -48,6 +49,10 @@ std::vector<Grid> nested_grids(const Grid& grid, const NewtonOptions& opt) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// Below this max |F| Newton is in its quadratic regime: a stall there is rounding, and
+/// continuation (which restarts from the identity) cannot help.
+constexpr double kNearSolution = 1e-6;
 
 double max_abs(const std::vector<double>& v) {
     double m = 0.0;
@@ -162,7 +167,8 @@ public:
             }
             ++out.iterations;
             if (!accepted) {
-                out.status = SolveStatus::LineSearchFailed;
+                out.status = fmax < kNearSolution ? SolveStatus::Stagnated
+                                                  : SolveStatus::LineSearchFailed;
                 return out;
             }
             // pin the additive constant: weighted mean of phi is zero (F does not see it)
@@ -172,7 +178,15 @@ public:
             for (std::size_t k = 0; k < n; ++k) phi[k] = trial_phi[k] - mean;
             s += alpha * dsigma;
             std::swap(st_, trial_);
-            (void)fprev;
+            // near the solution each step must at least halve max |F|; twice failing to is
+            // rounding error, not a hard problem
+            const double fnew = max_abs(st_.F);
+            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution && fmax > 0.5 * fprev && fnew > tol) {
+                out.residual = fnew;
+                if (history) history->push_back(fnew);
+                out.status = SolveStatus::Stagnated;
+                return out;
+            }
             fprev = fmax;
         }
     }
@@ -193,6 +207,9 @@ public:
         }
         phi = trial;
     }
+
+    /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
+    void set_base(const std::vector<double>& phi) { disc_.set_base(phi); }
 
     int krylov_iterations() const { return krylov_; }
     const MAState& state() const { return st_; }
@@ -246,9 +263,13 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         rep.ny = g.y.n;
         std::vector<double>* hist = finest ? &res.history : nullptr;
         LevelSolver::Outcome o;
+        std::vector<double> base;  // phi = base + (Newton's unknown)
         if (have_guess) {
             phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
             solver.make_admissible(phi);
+            base = phi;
+            solver.set_base(base);
+            phi.assign(g.size(), 0.0);
             o = solver.newton(phi, s, 1.0, tol, opt.max_iterations, hist);
         } else {
             phi.assign(g.size(), 0.0);
@@ -256,11 +277,12 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
             o = solver.newton(phi, s, 1.0, tol, std::min(opt.max_iterations, 2 * opt.continuation_newton), hist);
         }
         rep.newton_iterations += o.iterations;
-        if (std::getenv("OTMESH_DEBUG")) std::fprintf(stderr, "level %d first attempt: %s its %d res %g\n", l, to_string(o.status).c_str(), o.iterations, o.residual);
-        if (o.status != SolveStatus::Converged && opt.max_continuation_steps > 0) {
+        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
+            opt.max_continuation_steps > 0) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0)
             std::vector<double> cphi(g.size(), 0.0), save;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s;
+            solver.set_base({});
             int steps = 0;
             bool ok = true;
             while (t < 1.0) {
@@ -291,6 +313,7 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
             if (ok && t >= 1.0) {
                 phi = cphi;
                 s = cs;
+                base.clear();
                 o.status = SolveStatus::Converged;
             } else if (o.status == SolveStatus::Converged) {
                 o.status = SolveStatus::ContinuationFailed;
@@ -304,6 +327,21 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         rep.converged = o.status == SolveStatus::Converged;
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         res.krylov_iterations += rep.krylov_iterations;
+        // the final state, evaluated with the split phi = base + psi (before they are summed)
+        MAState final_state;
+        solver.discretization().evaluate(phi.data(), false, final_state);
+        double rounding = 0.0;
+        {
+            // eps |psi| / h^2 from the stored unknown, eps |grad phi| / h from the nested
+            // differences of the fixed part
+            double pmax = 0.0, gmax = 1.0;
+            for (double v : phi) pmax = std::max(pmax, std::fabs(v));
+            const double hx = g.x.h(), hy = g.y.h();
+            rounding = 8.0 * 2.2e-16 *
+                       (pmax * (1.0 / (hx * hx) + 1.0 / (hy * hy)) + gmax * (1.0 / hx + 1.0 / hy));
+        }
+        if (!base.empty())
+            for (std::size_t k = 0; k < phi.size(); ++k) phi[k] += base[k];
         if (!rep.converged && !finest) {
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;
@@ -316,18 +354,17 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         if (finest) {
             res.status = o.status;
             res.iterations = rep.newton_iterations;
-            // final state (recomputed so that it matches phi exactly)
-            MADiscretization d(g, rho);
-            MAState st;
-            d.evaluate(phi.data(), false, st);
+            const MAState& st = final_state;
             res.min_det = st.min_det;
             res.min_cell_area = st.min_cell_area;
             if (st.admissible) {
-                d.residual(1.0, s, st);
-                res.residual = max_abs(st.F);
+                MAState tmp = st;
+                solver.discretization().residual(1.0, s, tmp);
+                res.residual = max_abs(tmp.F);
             } else {
                 res.residual = INFINITY;
             }
+            res.rounding_level = rounding;
         }
     }
     res.phi = phi;
@@ -340,6 +377,9 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         msg << "not converged (" << to_string(res.status) << "): max|F| = " << res.residual
             << " > rtol = " << opt.rtol << " after " << res.iterations
             << " Newton steps on the finest grid";
+        if (res.status == SolveStatus::Stagnated)
+            msg << "; the residual is at the rounding level of this grid (about "
+                << res.rounding_level << "): ask for rtol above it";
     }
     res.message = msg.str();
     return res;

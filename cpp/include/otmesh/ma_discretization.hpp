@@ -14,6 +14,7 @@
 ///
 /// the exact derivative of F, so Newton converges quadratically.
 
+#include <array>
 #include <vector>
 
 #include "otmesh/density.hpp"
@@ -44,7 +45,12 @@ public:
 
     const Grid& grid() const { return grid_; }
 
-    /// Map, Jacobian and admissibility for phi; the density is evaluated only when the state is
+    /// Split the unknown as phi = phi_ref + psi: evaluate() then takes psi and adds the
+    /// derivatives of phi_ref (computed once). Newton's unknown psi stays small, so rounding
+    /// (eps |psi| / h^2) does not floor the residual. An empty phi_ref removes the split.
+    void set_base(const std::vector<double>& phi_ref);
+
+    /// Map, Jacobian and admissibility for phi (psi after set_base); the density is evaluated only when the state is
     /// admissible (with its gradient when `gradient`).
     void evaluate(const double* phi, bool gradient, MAState& st) const;
     /// st.F = t log rho + log det J - s (requires an admissible evaluated state).
@@ -60,6 +66,7 @@ private:
     const Density& density_;
     std::vector<double> xi_, eta_;  ///< node coordinates of the unknowns
     mutable std::vector<double> wx_, wy_;  ///< wrapped evaluation points
+    std::array<std::vector<double>, 5> base_;  ///< derivatives of phi_ref: x, y, xx, xy, yy
 };
 
 }  // namespace otmesh

@@ -45,6 +45,8 @@ enum class SolveStatus {
     LineSearchFailed,    ///< no admissible step decreased the residual.
     ContinuationFailed,  ///< the continuation in t stalled.
     NotAdmissible,       ///< the starting map is tangled (I + H phi not positive definite).
+    Stagnated,           ///< Newton stalled close to the solution: max |F| is at the rounding
+                         ///< level of this grid (about eps max|phi| / h^2), above rtol.
 };
 
 std::string to_string(SolveStatus s);
@@ -74,6 +76,7 @@ struct MongeAmpereResult {
     std::string message;               ///< why it stopped, in words.
     double min_cell_area = 0.0;        ///< min signed physical cell area at the returned phi.
     double min_det = 0.0;              ///< min det(I + H phi) over nodes.
+    double rounding_level = 0.0;       ///< estimate of the smallest max |F| double precision resolves.
     bool converged() const { return status == SolveStatus::Converged; }
 };
 

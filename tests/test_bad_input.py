@@ -1,0 +1,115 @@
+"""Bad input gets a clear exception naming the problem; failures are never silent."""
+
+import numpy as np
+import pytest
+
+import otmesh
+from otmesh import densities as D
+
+
+@pytest.mark.parametrize(
+    "bad, word",
+    [(np.nan, "NaN"), (np.inf, "infinite"), (0.0, "zero"), (-1.0, "negative")],
+)
+def test_bad_density_values_are_named(bad, word):
+    def f(x, y):
+        r = np.ones_like(x)
+        r[x > 0.7] = bad
+        return r
+
+    with pytest.raises(ValueError, match=word) as e:
+        otmesh.solve(f, n=11)
+    msg = str(e.value)
+    assert "of 121 values" in msg and "first at (x, y)" in msg
+
+
+def test_wrong_shape_and_dtype():
+    with pytest.raises(ValueError, match="shape"):
+        otmesh.solve(lambda x, y: 1.0, n=9)
+    with pytest.raises(ValueError, match="shape"):
+        otmesh.solve(lambda x, y: np.ones((3, 3)), n=9)
+    with pytest.raises(TypeError, match="dtype"):
+        otmesh.solve(lambda x, y: np.ones_like(x) + 0j, n=9)
+    with pytest.raises(TypeError, match="dtype"):
+        otmesh.solve(lambda x, y: np.array(["a"] * x.size), n=9)
+
+
+def test_exception_in_callable_comes_out_unchanged():
+    class Boom(Exception):
+        pass
+
+    def f(x, y):
+        raise Boom("from the user's density")
+
+    with pytest.raises(Boom, match="from the user's density"):
+        otmesh.solve(f, n=9)
+
+
+def test_grid_and_option_errors():
+    rho = D.constant()
+    with pytest.raises(ValueError, match="at least 3"):
+        otmesh.solve(rho, n=2)
+    with pytest.raises(ValueError, match="at least 3"):
+        otmesh.solve(rho, n=(10, 1))
+    with pytest.raises(TypeError, match="int"):
+        otmesh.solve(rho, n=10.5)
+    with pytest.raises(ValueError, match=r"bc 'nuemann' not recognised; choose from \['neumann', 'periodic'\]"):
+        otmesh.solve(rho, n=9, bc="nuemann")
+    with pytest.raises(ValueError, match="zero or negative width"):
+        otmesh.solve(rho, n=9, domain=((0, 0), (0, 1)))
+    with pytest.raises(ValueError, match="zero or negative width"):
+        otmesh.solve(rho, n=9, domain=((0, 1), (1, 0)))
+    with pytest.raises(ValueError, match="finite"):
+        otmesh.solve(rho, n=9, domain=((0, np.inf), (0, 1)))
+    with pytest.raises(ValueError, match="rtol"):
+        otmesh.solve(rho, n=9, rtol=-1)
+    with pytest.raises(TypeError, match="rho must be"):
+        otmesh.solve("ring", n=9)
+
+
+def test_bad_density_parameters():
+    with pytest.raises(ValueError, match="alpha1"):
+        D.ring(alpha1=-2, alpha2=10)
+    with pytest.raises(ValueError, match="lattice direction"):
+        D.linear_shock(50, direction=(1, 0.5))
+    with pytest.raises(ValueError, match=r"\(0, 0\)"):
+        D.linear_shock(50, direction=(0, 0))
+    with pytest.raises(ValueError, match="> 0"):
+        D.sampled(np.zeros((4, 4)), ((0, 1), (0, 1)))
+    with pytest.raises(ValueError, match="3 x 3"):
+        D.sampled(np.ones((2, 4)), ((0, 1), (0, 1)))
+
+
+def test_non_convergence_raises_with_history():
+    rho = D.ring(10, 200, 0.25)
+    with pytest.raises(otmesh.ConvergenceError) as e:
+        otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False,
+                     continuation=False)
+    assert len(e.value.history) >= 2 and e.value.history[-1] > 1e-10
+    assert e.value.result is not None and not e.value.result.converged
+    assert e.value.result.min_cell_area > 0  # even the failed iterate is untangled
+
+
+def test_check_false_returns_unconverged_result():
+    rho = D.ring(10, 200, 0.25)
+    m = otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False,
+                     continuation=False, check=False)
+    assert not m.converged and m.status != "converged" and m.residual > 1e-10
+    assert m.min_cell_area > 0
+
+
+def test_unreachable_tolerance_is_reported():
+    # 1e-17 is below what double precision resolves on this grid: Newton stagnates and says so
+    rho = D.ring(10, 200, 0.25)
+    with pytest.raises(otmesh.ConvergenceError, match="rounding"):
+        otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), rtol=1e-17)
+
+
+def test_callback_sees_finest_steps():
+    seen = []
+    rho = D.ring(10, 200, 0.25)
+    m = otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), callback=lambda k, r: seen.append((k, r)))
+    assert [k for k, _ in seen] == list(range(len(seen)))
+    assert seen[-1][1] == pytest.approx(m.residual, rel=1e-6)
+    with pytest.raises(TypeError):
+        otmesh.solve(rho, n=9, callback=3)

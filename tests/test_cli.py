@@ -1,0 +1,43 @@
+"""The command line, run as a user would."""
+
+import subprocess
+import sys
+
+import numpy as np
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "otmesh", *args], capture_output=True, text=True)
+
+
+def test_mesh_command_saves_and_plots(tmp_path):
+    out, png = tmp_path / "ring.npz", tmp_path / "ring.png"
+    r = run("mesh", "--density", "ring", "--alpha1", "10", "--alpha2", "200", "--a", "0.25",
+            "--n", "60", "--bc", "neumann", "--out", str(out), "--plot", str(png))
+    assert r.returncode == 0, r.stderr
+    assert "converged" in r.stdout and "min cell area" in r.stdout and "Newton steps" in r.stdout
+    f = np.load(out, allow_pickle=False)
+    assert f["x"].shape == (60, 60) and f["y"].shape == (60, 60)
+    for key in ("xi", "eta", "phi", "theta", "history"):
+        assert key in f.files
+    assert abs(float(f["theta"]) - 1.31416) < 5e-5
+    assert png.stat().st_size > 1000
+
+
+def test_help_and_errors():
+    r = run("--help")
+    assert r.returncode == 0 and "mesh" in r.stdout
+    r = run("mesh", "--help")
+    assert r.returncode == 0 and "--density" in r.stdout and "examples" in r.stdout
+    r = run("mesh", "--density", "ringg")
+    assert r.returncode == 2 and "invalid choice" in r.stderr
+    r = run("mesh", "--bc", "nuemann", "--n", "9")
+    assert r.returncode == 2 and "not recognised" in r.stderr
+    r = run("mesh", "--n", "2")
+    assert r.returncode == 2 and "at least 3" in r.stderr
+
+
+def test_mixed_bc_sinusoid():
+    r = run("mesh", "--density", "sinusoid", "--n", "41", "--bc", "periodic,neumann")
+    assert r.returncode == 0, r.stderr
+    assert "bc=periodic,neumann" in r.stdout
