@@ -115,29 +115,36 @@ public:
             for (std::size_t k = 0; k < n; ++k) rhs[Eigen::Index(k)] = -st_.F[k];
             rhs[Eigen::Index(n)] = 0.0;
             z.setZero();
+            const std::ptrdiff_t nn = std::ptrdiff_t(n);
+            const double* w = w_.data();
             auto A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
                 L_.apply(v.data(), y.data());
                 const double sigma = v[Eigen::Index(n)];
                 double m = 0.0;
-                for (std::size_t k = 0; k < n; ++k) {
-                    y[Eigen::Index(k)] -= sigma;
-                    m += w_[k] * v[Eigen::Index(k)];
+#pragma omp parallel for schedule(static) reduction(+ : m) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) {
+                    y[k] -= sigma;
+                    m += w[k] * v[k];
                 }
                 y[Eigen::Index(n)] = m / area_;
             };
             // w (trapezoid weights) is the left null vector of L where L is in divergence form
             // (exactly so at the continuous solution), so it fixes sigma; multigrid does the rest.
-            std::vector<double> r0(n);
+            r0_.resize(n);
             auto M = [&](const Eigen::VectorXd& r, Eigen::VectorXd& y) {
                 double wr = 0.0;
-                for (std::size_t k = 0; k < n; ++k) wr += w_[k] * r[Eigen::Index(k)];
+#pragma omp parallel for schedule(static) reduction(+ : wr) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) wr += w[k] * r[k];
                 const double sigma = -wr / area_;
-                for (std::size_t k = 0; k < n; ++k) r0[k] = r[Eigen::Index(k)] + sigma;
-                mg.precondition(r0.data(), y.data());
+#pragma omp parallel for schedule(static) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) r0_[std::size_t(k)] = r[k] + sigma;
+                mg.precondition(r0_.data(), y.data());
                 double m = 0.0;
-                for (std::size_t k = 0; k < n; ++k) m += w_[k] * y[Eigen::Index(k)];
+#pragma omp parallel for schedule(static) reduction(+ : m) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) m += w[k] * y[k];
                 const double shift = r[Eigen::Index(n)] - m / area_;
-                for (std::size_t k = 0; k < n; ++k) y[Eigen::Index(k)] += shift;
+#pragma omp parallel for schedule(static) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) y[k] += shift;
                 y[Eigen::Index(n)] = sigma;
             };
             // inexact Newton: relative tolerance ~ |F| (quadratic convergence), never tighter
@@ -154,7 +161,8 @@ public:
             double alpha = amax > 1.0 ? 1.0 : 0.9 * amax;
             bool accepted = false;
             while (alpha >= opt_.min_step) {
-                for (std::size_t k = 0; k < n; ++k) trial_phi[k] = phi[k] + alpha * delta[k];
+#pragma omp parallel for schedule(static) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) trial_phi[std::size_t(k)] = phi[std::size_t(k)] + alpha * delta[std::size_t(k)];
                 disc_.evaluate(trial_phi.data(), true, trial_);
                 if (trial_.admissible) {
                     disc_.residual(t, s + alpha * dsigma, trial_);
@@ -234,6 +242,7 @@ private:
     double area_;
     Stencil9 L_;
     MAState st_, trial_;
+    std::vector<double> r0_;
     int krylov_ = 0;
 };
 

@@ -73,12 +73,19 @@ struct RowView {
     const double* xp;
 };
 
-inline double row_sum(const std::array<std::vector<double>, 9>& c, std::size_t k, const RowView& r,
-                      int jm, int j, int jp) {
-    return c[0][k] * r.xm[jm] + c[1][k] * r.xm[j] + c[2][k] * r.xm[jp] + c[3][k] * r.x0[jm] +
-           c[4][k] * r.x0[j] + c[5][k] * r.x0[jp] + c[6][k] * r.xp[jm] + c[7][k] * r.xp[j] +
-           c[8][k] * r.xp[jp];
-}
+/// The nine coefficient rows of grid row i.
+struct RowCoeffs {
+    const double* c[9];
+    RowCoeffs(const std::array<std::vector<double>, 9>& all, std::size_t base) {
+        for (int s = 0; s < 9; ++s) c[s] = all[std::size_t(s)].data() + base;
+    }
+    /// sum_s c_s[j] x[neighbour s], columns jm, j, jp.
+    inline double sum(const RowView& r, int jm, int j, int jp) const {
+        return c[0][j] * r.xm[jm] + c[1][j] * r.xm[j] + c[2][j] * r.xm[jp] + c[3][j] * r.x0[jm] +
+               c[4][j] * r.x0[j] + c[5][j] * r.x0[jp] + c[6][j] * r.xp[jm] + c[7][j] * r.xp[j] +
+               c[8][j] * r.xp[jp];
+    }
+};
 }  // namespace
 
 void Stencil9::apply(const double* x, double* y) const {
@@ -88,24 +95,11 @@ void Stencil9::apply(const double* x, double* y) const {
         const RowView r{x + std::size_t(nbx_[0][std::size_t(i)]) * my, x + std::size_t(i) * my,
                         x + std::size_t(nbx_[2][std::size_t(i)]) * my};
         const std::size_t base = std::size_t(i) * my;
-        const double* c0 = c_[0].data() + base;
-        const double* c1 = c_[1].data() + base;
-        const double* c2 = c_[2].data() + base;
-        const double* c3 = c_[3].data() + base;
-        const double* c4 = c_[4].data() + base;
-        const double* c5 = c_[5].data() + base;
-        const double* c6 = c_[6].data() + base;
-        const double* c7 = c_[7].data() + base;
-        const double* c8 = c_[8].data() + base;
+        const RowCoeffs rc(c_, base);
         double* yr = y + base;
 #pragma omp simd
-        for (int j = 1; j < my - 1; ++j) {
-            yr[j] = c0[j] * r.xm[j - 1] + c1[j] * r.xm[j] + c2[j] * r.xm[j + 1] +
-                    c3[j] * r.x0[j - 1] + c4[j] * r.x0[j] + c5[j] * r.x0[j + 1] +
-                    c6[j] * r.xp[j - 1] + c7[j] * r.xp[j] + c8[j] * r.xp[j + 1];
-        }
-        for (int j : {0, my - 1})
-            yr[j] = row_sum(c_, base + j, r, nby_[0][std::size_t(j)], j, nby_[2][std::size_t(j)]);
+        for (int j = 1; j < my - 1; ++j) yr[j] = rc.sum(r, j - 1, j, j + 1);
+        for (int j : {0, my - 1}) yr[j] = rc.sum(r, nby_[0][std::size_t(j)], j, nby_[2][std::size_t(j)]);
     }
 }
 
@@ -134,30 +128,14 @@ void Stencil9::gauss_seidel(const double* b, double* x, bool reverse) const {
             const std::size_t base = std::size_t(i) * my;
             double* xr = x + base;
             const double* br = b + base;
-            const double* c0 = c_[0].data() + base;
-            const double* c1 = c_[1].data() + base;
-            const double* c2 = c_[2].data() + base;
-            const double* c3 = c_[3].data() + base;
-            const double* c4 = c_[4].data() + base;
-            const double* c5 = c_[5].data() + base;
-            const double* c6 = c_[6].data() + base;
-            const double* c7 = c_[7].data() + base;
-            const double* c8 = c_[8].data() + base;
+            const RowCoeffs rc(c_, base);
             for (std::size_t qc = 0; qc < ncc; ++qc) {
                 const auto& cols = colour_cols_[reverse ? ncc - 1 - qc : qc];
                 for (int j : cols) {
-                    if (j == 0 || j == my - 1) {
-                        const double ax = row_sum(c_, base + j, r, nby_[0][std::size_t(j)], j,
-                                                  nby_[2][std::size_t(j)]);
-                        xr[j] += (br[j] - ax) / c4[j];
-                    } else {
-                        const double ax = c0[j] * r.xm[j - 1] + c1[j] * r.xm[j] +
-                                          c2[j] * r.xm[j + 1] + c3[j] * r.x0[j - 1] +
-                                          c4[j] * r.x0[j] + c5[j] * r.x0[j + 1] +
-                                          c6[j] * r.xp[j - 1] + c7[j] * r.xp[j] +
-                                          c8[j] * r.xp[j + 1];
-                        xr[j] += (br[j] - ax) / c4[j];
-                    }
+                    const bool edge = j == 0 || j == my - 1;
+                    const double ax = edge ? rc.sum(r, nby_[0][std::size_t(j)], j, nby_[2][std::size_t(j)])
+                                           : rc.sum(r, j - 1, j, j + 1);
+                    xr[j] += (br[j] - ax) / rc.c[4][j];
                 }
             }
         }

@@ -33,7 +33,7 @@ class MeshResult:
         The potential perturbation, P = |xi|^2 / 2 + phi, weighted mean zero.
     theta : float
         The continuous theta = (integral of rho over the domain) / |domain| (``thetadef``),
-        by 3 x 3 Gauss quadrature on the cells of the adapted mesh.
+        by 3 x 3 Gauss quadrature on the cells of the adapted mesh (computed on first access).
     theta_h : float
         The discrete equidistribution constant: rho det(I + H_h phi) = theta_h at every node.
     residual : float
@@ -66,7 +66,6 @@ class MeshResult:
     xi: np.ndarray
     eta: np.ndarray
     phi: np.ndarray
-    theta: float
     theta_h: float
     residual: float
     iterations: int
@@ -82,6 +81,16 @@ class MeshResult:
     bc: tuple
     density: Density = field(repr=False)
     _j: tuple = field(repr=False, default=())
+    _grid: object = field(repr=False, default=None)
+    _cache: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def theta(self) -> float:
+        if "theta" not in self._cache:
+            (x0, x1), (y0, y1) = self.domain
+            total = _core.integrate_density(self._grid, self.x, self.y, self.density._core)
+            self._cache["theta"] = float(total / ((x1 - x0) * (y1 - y0)))
+        return self._cache["theta"]
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -223,16 +232,12 @@ def solve(
     raw = _core.solve_monge_ampere(grid, density._core, opt, hooked)
     seconds = time.perf_counter() - t0
     geo = _core.map_geometry(grid, raw["phi"])
-    theta = _core.integrate_density(grid, geo["x"], geo["y"], density._core) / (
-        (box[0][1] - box[0][0]) * (box[1][1] - box[1][0])
-    )
     result = MeshResult(
         x=geo["x"],
         y=geo["y"],
         xi=np.linspace(box[0][0], box[0][1], grid.x.n),
         eta=np.linspace(box[1][0], box[1][1], grid.y.n),
         phi=raw["phi"],
-        theta=float(theta),
         theta_h=float(np.exp(raw["log_theta_h"])),
         residual=float(raw["residual"]),
         iterations=int(raw["iterations"]),
@@ -248,6 +253,7 @@ def solve(
         bc=bcs,
         density=density,
         _j=(geo["j11"], geo["j12"], geo["j22"]),
+        _grid=grid,
     )
     if not (result.min_cell_area > 0):
         # The line search never accepts a tangled iterate; this guards the guarantee itself.
