@@ -189,7 +189,8 @@ public:
             // near the solution each step must at least halve max |F|; twice failing to is
             // rounding error, not a hard problem
             const double fnew = max_abs(st_.F);
-            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution && fmax > 0.5 * fprev && fnew > tol) {
+            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution &&
+                fmax > 0.5 * fprev && fnew > tol) {
                 out.residual = fnew;
                 if (history) history->push_back(fnew);
                 out.status = SolveStatus::Stagnated;
@@ -324,8 +325,6 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
                 s = cs;
                 base.clear();
                 o.status = SolveStatus::Converged;
-            } else if (o.status == SolveStatus::Converged) {
-                o.status = SolveStatus::ContinuationFailed;
             } else {
                 o.status = SolveStatus::ContinuationFailed;
             }

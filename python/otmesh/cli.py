@@ -103,7 +103,6 @@ def _mesh(a) -> int:
     progress = None
     if show:
         from ._core import NewtonOptions
-        from ._core import Grid  # noqa: F401  (sizes of the nested grids below)
 
         grid, _, _ = _make_grid(n, domain, bc)
         opt = NewtonOptions()
