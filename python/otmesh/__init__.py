@@ -15,7 +15,14 @@ Examples
 (True, (61, 61))
 """
 
-from . import densities
+import os as _os
+
+# libgomp's default wait policy spins a waiting thread for a long time; on shared cores (two
+# processes, 2 cores) that made solves 20x slower. A short spin costs ~3% when the cores are
+# free. Set before the compiled core (and libgomp) loads; a user's own setting wins.
+_os.environ.setdefault("GOMP_SPINCOUNT", "20000")
+
+from . import densities  # noqa: E402
 from .analysis import jacobian, skewness
 from .errors import ConvergenceError
 from .solver import MeshResult, solve
