@@ -133,6 +133,9 @@ void otmesh_bind::bind_solver(py::module_& m) {
         py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
         "Solve the Monge-Ampere mesh equation; returns a dict of numpy arrays and figures.");
 
+    m.def("nested_grids", &nested_grids, py::arg("grid"), py::arg("options"),
+          "The grids of nested iteration, coarsest first.");
+
     m.def(
         "map_geometry",
         [](const Grid& g, CArray phi_full) { return geometry(g, unknowns_of(g, phi_full)); },

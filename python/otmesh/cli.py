@@ -147,20 +147,9 @@ def _mesh(a) -> int:
 
 
 def _nested_sizes(grid, opt):
-    # mirror of nested_grids() in C++: halve the cells of each axis while >= coarsest
-    sizes = []
-    nx, ny = grid.x.n, grid.y.n
-    dims = [(nx, ny)]
-    while True:
-        cx, cy = dims[-1][0] - 1, dims[-1][1] - 1
-        hx, hy = (cx + 1) // 2, (cy + 1) // 2
-        nxt = (hx + 1 if hx >= opt.coarsest_cells else cx + 1, hy + 1 if hy >= opt.coarsest_cells else cy + 1)
-        if nxt == dims[-1]:
-            break
-        dims.append(nxt)
-    for d in reversed(dims):
-        sizes.append(d[0] * d[1])
-    return sizes
+    from ._core import nested_grids
+
+    return [g.x.n * g.y.n for g in nested_grids(grid, opt)]
 
 
 def build_parser() -> argparse.ArgumentParser:
