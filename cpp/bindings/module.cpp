@@ -2,8 +2,9 @@
 #include "bindings.hpp"
 
 PYBIND11_MODULE(_core, m) {
-    m.doc() = "otmesh compiled core: grids, densities and the Monge-Ampere Newton-multigrid solver";
+    m.doc() = "otmesh compiled core: grids, densities and the Monge-Ampere Newton-multigrid solver, the exact radial map";
     otmesh_bind::bind_grid(m);
     otmesh_bind::bind_density(m);
     otmesh_bind::bind_solver(m);
+    otmesh_bind::bind_exact(m);
 }
