@@ -1,4 +1,5 @@
-"""The ``otmesh`` command line: ``otmesh mesh ...`` computes and saves a mesh."""
+"""The ``otmesh`` command line: ``otmesh mesh ...`` computes and saves a mesh; ``otmesh tables``
+prints the paper's numbers against the exact solutions."""
 
 from __future__ import annotations
 
@@ -190,7 +191,31 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--out", help="save the mesh to this .npz file")
     o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...)")
     o.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
+    tp = sub.add_parser(
+        "tables",
+        help="print the paper's numbers (sections 3.2, 4.3) against otmesh's exact values",
+        description="For every number sections 3.2 and 4.3 of the paper state (theta, Q_s inside "
+        "and outside the features, the four regions of the two-shock example, Q_s at the boundary, "
+        "the maximum of Q_s and where it is), print the paper's value, the exact value otmesh "
+        "computes, the paper's approximation where it used one, and whether they agree (and why not).",
+    )
+    tp.add_argument("--json", action="store_true", help="print the rows as JSON (for machines)")
     return p
+
+
+def _tables(a) -> int:
+    import json
+
+    from .exact.tables import format_table, paper_tables
+
+    rows = paper_tables()
+    if a.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        print(format_table(rows))
+        bad = sum(not r["agrees"] for r in rows)
+        print(f"\n{len(rows)} numbers; {len(rows) - bad} agree with the paper's printed digits, {bad} differ (reasons above).")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -199,6 +224,8 @@ def main(argv=None) -> int:
     if a.command is None:
         parser.print_help()
         return 2
+    if a.command == "tables":
+        return _tables(a)
     if len(a.n) not in (1, 2):
         parser.error("--n takes one value or two (NX NY)")
     try:
