@@ -100,6 +100,8 @@ def _mesh(a) -> int:
     bc = _parse_bc(a.bc or info[2])
     n = a.n[0] if len(a.n) == 1 else tuple(a.n)
     rho = _density_from_args(a)
+    if a.out:
+        io.check_path(a.out)  # an unknown suffix or a missing meshio fails before the solve
     show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
     progress = None
     if show:
@@ -119,7 +121,7 @@ def _mesh(a) -> int:
         if progress is not None:
             progress.close()
     if a.out:
-        io.save_npz(m, a.out)
+        io.save(m, a.out, cell_type=a.cells)
     if a.plot:
         import matplotlib
 
@@ -188,7 +190,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--max-iterations", type=int, default=50, help="Newton steps per grid (default 50)")
     s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
     o = mp.add_argument_group("output")
-    o.add_argument("--out", help="save the mesh to this .npz file")
+    o.add_argument("--out", help="save the mesh: .npz (arrays), or any mesh format meshio writes "
+                   "(.vtu, .xdmf, .msh, ...; needs pip install \"otmesh[io]\") with Q_s, rho, det J and "
+                   "the equidistribution error as point data")
+    o.add_argument("--cells", choices=["quad", "triangle"], default="quad", help="cell type of mesh files (default quad)")
     o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...)")
     o.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
     tp = sub.add_parser(
@@ -200,7 +205,26 @@ def build_parser() -> argparse.ArgumentParser:
         "computes, the paper's approximation where it used one, and whether they agree (and why not).",
     )
     tp.add_argument("--json", action="store_true", help="print the rows as JSON (for machines)")
+    fp = sub.add_parser(
+        "figures",
+        help="regenerate the paper's figures as PNG files with an index",
+        description="Regenerate every figure of sections 2 to 5 of the paper that otmesh computes "
+        "(exact and numerical meshes, ellipses, Q_s fields, eigen comparisons): one PNG per figure "
+        "named by its LaTeX label, and index.md with each caption and the numbers measured on it.",
+        epilog="example:\n  otmesh figures --out figures/\n  otmesh figures --out figs --only shocke1 mesh6",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    fp.add_argument("--out", required=True, help="directory to write the PNG files and index.md into")
+    fp.add_argument("--only", nargs="+", metavar="LABEL", help="just these figures (labels as in the paper)")
+    fp.add_argument("--dpi", type=int, default=110, help="resolution of the PNG files (default 110)")
     return p
+
+
+def _figures(a) -> int:
+    from .figures import make_figures
+
+    make_figures(a.out, a.only, log=lambda s: print(s, flush=True), dpi=a.dpi)
+    return 0
 
 
 def _tables(a) -> int:
@@ -226,11 +250,16 @@ def main(argv=None) -> int:
         return 2
     if a.command == "tables":
         return _tables(a)
+    if a.command == "figures":
+        try:
+            return _figures(a)
+        except ValueError as e:
+            parser.exit(2, f"otmesh: error: {e}\n")
     if len(a.n) not in (1, 2):
         parser.error("--n takes one value or two (NX NY)")
     try:
         return _mesh(a)
-    except (ValueError, TypeError) as e:
+    except (ValueError, TypeError, ImportError) as e:
         parser.exit(2, f"otmesh: error: {e}\n")
     except ConvergenceError as e:  # pragma: no cover - check=False above
         print(f"otmesh: {e}", file=sys.stderr)

@@ -8,7 +8,7 @@ d dimensions (section 4), computed to rounding by the C++ core.
 
 from .linear import LinearFeatures, lattice_direction, linear_features
 from .profiles import Profile, as_profile, from_callable, periodic_shock, rho_sech
-from .radial import RadialSolution, radial
+from .radial import RadialSolution, radial, radial_with_theta
 
 __all__ = [
     "LinearFeatures",
@@ -21,4 +21,5 @@ __all__ = [
     "rho_sech",
     "RadialSolution",
     "radial",
+    "radial_with_theta",
 ]

@@ -22,7 +22,7 @@ import numpy as np
 from .. import _checks, _core
 from .profiles import Profile, as_profile
 
-__all__ = ["RadialSolution", "radial"]
+__all__ = ["RadialSolution", "radial", "radial_with_theta"]
 
 
 class RadialSolution:
@@ -141,6 +141,17 @@ class RadialSolution:
         r = (self.dim * C / self.theta) ** (1.0 / self.dim)
         return {"qs": qs, "R": R, "r": r, "stretch": float(self._skew_of_R(R)[1])}
 
+    def eigenvalues_of_R(self, R):
+        """(lambda1, lambda2) at physical radius R, without inverting: lambda1/lambda2 = d C(R) /
+        (rho(R) R^d) and lambda1 lambda2^(d-1) = theta / rho(R) (`eigvalgen`)."""
+        R = np.asarray(R, dtype=np.float64)
+        if R.size and R.max() > self._core.cumulative.end:
+            self.R(np.array([self.r_star * 2.0 * R.max() / self.R_star]))
+        _, t = self._skew_of_R(R)
+        d = self.dim
+        lam2 = (self.theta / (self.rho(R) * t)) ** (1.0 / d)
+        return t * lam2, lam2
+
     # -- 2-D geometry ---------------------------------------------------------------------------
     def _need_2d(self, what):
         if self.dim != 2:
@@ -237,6 +248,19 @@ class RadialSolution:
             f"<RadialSolution rho={self.rho.description} dim={self.dim} r_star={self.r_star:g} "
             f"R_star={self.R_star:g} theta={self.theta:.12g}>"
         )
+
+
+def radial_with_theta(rho, theta: float, R_star: float, dim: int = 2) -> RadialSolution:
+    """The radial solution on the ball of radius R_star whose theta is prescribed.
+
+    r_star follows from `radMA2nd` at the boundary: theta r_star^d / d = int_0^R_star rho s^(d-1).
+    This is the local model of section 5.1 for a curved feature, where theta is that of the whole
+    (non-radial) problem rather than of the ball.
+    """
+    th = _checks.positive(theta, "theta")
+    probe = RadialSolution(rho, 1.0, R_star, dim)
+    r_star = (probe.dim * probe._core.cumulative.total / th) ** (1.0 / probe.dim)
+    return RadialSolution(probe.rho, r_star, R_star, dim)
 
 
 def radial(rho, r_star: float = 0.5, R_star: float = 0.5, dim: int = 2) -> RadialSolution:

@@ -1,0 +1,328 @@
+"""Regenerate the paper's figures (sections 2 to 5) with otmesh: ``otmesh figures --out DIR``.
+
+Each figure is a function returning a matplotlib Figure and the numbers otmesh measured on it;
+:func:`make_figures` writes one PNG per figure, named by the figure's ``\\label`` (``:`` becomes
+``_``), and ``index.md`` with each caption (from the paper) and the measured numbers.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import analysis, densities, exact, plotting
+from .examples import sinusoid_example
+from .solver import solve
+
+SQUARE = ((-0.5, 0.5), (-0.5, 0.5))
+
+CAPTIONS = {
+    "fig1:map": "The 2D mapping of a set (K^, a circle) in Omega_c to a physical mesh element (K, an "
+    "ellipse) in Omega_p under x(xi). The local anisotropy of the transformation is evident from the "
+    "degree of compression and stretching of the ellipse.",
+    "R1": "The function R1^-1 for Case 1, theta = 3 + O(exp(-50)).",
+    "shocke1": "(Left) A (60x60) mesh generated from the analytical solution of the Monge-Ampere "
+    "equation for the density function in Case 1. (Right) A zoom of the region along the shock where "
+    "the density function is large.",
+    "shocke3": "(Left) A (60x60) mesh generated from the analytical solution of the Monge-Ampere "
+    "equation for the density function in Case 2. (Right) A zoom of the region along the shock where "
+    "the density function is large.",
+    "meshapprox_0": "The mesh generated from the image of a regular square mesh (60x60) under the "
+    "action of a radially symmetric solution of the Monge-Ampere equation for a = 0 when alpha1 = 10, "
+    "alpha2 = 200, theta = 1.2 (left) and when alpha1 = 50, alpha2 = 100, theta = 3 showing greater "
+    "skewness (right). The leaf like structure of the mesh in the outer region is apparent in both.",
+    "meshapprox_025": "A mesh generated from a radially symmetric solution of the Monge-Ampere "
+    "equation when alpha1 = 10, alpha2 = 200, theta = 1.4 and a = 0.25 (left). An enlargement of the "
+    "ring feature (right).",
+    "meshapprox3_025": "A mesh generated from a radially symmetric solution of the Monge Ampere "
+    "equation when alpha1 = 50, alpha2 = 100, theta = 5 and a = 0.25 (left). An enlargement of the "
+    "ring feature (right).",
+    "ringmesh3PMA": "The (60x60) mesh computed numerically for the density function (rho_sech) with "
+    "alpha1 = 10, alpha2 = 200, and a = 0.25, with boundary Omega_C = Omega_P = [-0.5, 0.5]^2 (left). "
+    "The numerically computed skewness measure Q^_s (right).",
+    "blowupPMA": "Numerically computed (60x60) mesh in S for the density function (rho_sech), with "
+    "alpha1 = 50, alpha2 = 100, and a = 0 (left). The numerically computed skewness measure Q^_s (right).",
+    "mesh6": "The numerically computed mesh (60x60) generated for the density function (sin) with "
+    "alpha1 = 20, alpha2 = 100, theta = 1.4, with Neumann boundary conditions in the y-direction and "
+    "periodic in the x-direction (left), and the circumscribed ellipses of the Jacobian J (right).",
+    "metrics_example6b": "The eigenplot for J (red) and J~ (black) along the feature, where Psi is "
+    "approximately linear (left). The eigenplot for J (red) and J^ (black) along the feature in a "
+    "region of high curvature (right).",
+    "sinemesh": "The computed mesh for the density function (sin) with alpha1 = 50, alpha2 = 50, "
+    "theta = 3, and a = 0.25 with Neumann boundary conditions in the y-direction and periodic in the "
+    "x-direction (left), and an eigenplot of J (right).",
+    "qs_sin": "The value of Q^_s for the numerically computed mesh with density function (sin) and "
+    "Neumann boundary conditions in the y-direction and periodic in the x-direction when alpha1 = 20, "
+    "alpha2 = 100, theta = 1.4, and a = 0.25 (left), alpha1 = 50, alpha2 = 50, theta = 3 (right).",
+}
+
+
+def _fig(ncols=2, size=5.0):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, ncols, figsize=(size * ncols + 0.6 * (ncols - 1), size))
+    return fig, np.atleast_1d(axes)
+
+
+def _nearest(m, px, py):
+    k = np.argmin(np.hypot(m.x - px, m.y - py))
+    return np.unravel_index(k, m.x.shape)
+
+
+def fig_map(cache):
+    m = cache.ring()
+    q = analysis.skewness(m)
+    i, j = np.unravel_index(np.argmax(q), q.shape)
+    J = analysis.jacobian(m)[i, j]
+    ax_ = analysis.singular_values(J)
+    fig, (a0, a1) = _fig()
+    t = np.linspace(0, 2 * np.pi, 200)
+    a0.plot(np.cos(t), np.sin(t), "k-")
+    a0.set_title("K^ in Omega_c: unit circle about xi")
+    pts = J @ np.vstack([np.cos(t), np.sin(t)])
+    a1.plot(pts[0], pts[1], "k-")
+    for s, u, c in ((ax_.sigma1, ax_.u1, "r"), (ax_.sigma2, ax_.u2, "b")):
+        a1.plot([-s * u[0], s * u[0]], [-s * u[1], s * u[1]], c + "-", label=f"sigma = {float(s):.3f}")
+    a1.legend(loc="upper right")
+    a1.set_title(f"K = J K^ at x = ({m.x[i, j]:.3f}, {m.y[i, j]:.3f}), Q_s = {float(q[i, j]):.3f}")
+    lim = 1.1 * max(1.0, float(ax_.sigma1))
+    for a in (a0, a1):
+        a.set_xlim(-lim, lim)
+        a.set_ylim(-lim, lim)
+        a.set_aspect("equal")
+    return fig, {"node": (int(i), int(j)), "sigma1": float(ax_.sigma1), "sigma2": float(ax_.sigma2), "Q_s": float(q[i, j])}
+
+
+def fig_R1(cache):
+    lf = cache.shock1()
+    fig, (a0,) = _fig(1)
+    plotting.plot_R_inverse(lf, ax=a0, periods=2)
+    v = np.linspace(0, 2 * lf.theta1 * lf.period, 20001)
+    slope = np.gradient(lf.R1_inv(v), v)
+    return fig, {"theta1": lf.theta1, "min slope (= 1/max rho1 = 1/51)": float(slope.min()), "max slope (= 1)": float(slope.max())}
+
+
+def _exact_mesh_fig(x, y, zoom):
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh((x, y), ax=a0)
+    plotting.plot_mesh((x, y), ax=a1, zoom=zoom, linewidth=0.6)
+    return fig
+
+
+def fig_shocke1(cache):
+    lf = cache.shock1()
+    x, y = lf.mesh(60)
+    fig = _exact_mesh_fig(x, y, ((0.35, 0.65), (0.35, 0.65)))
+    L = lf.period
+    return fig, {"theta": lf.theta, "Q_s on the shock": float(lf.skewness(0.0, 0.0)),
+                 "Q_s between shocks": float(lf.skewness(*(L / 2 * lf.e1)))}
+
+
+def fig_shocke3(cache):
+    lf = cache.shocks2()
+    x, y = lf.mesh(60)
+    fig = _exact_mesh_fig(x, y, ((0.35, 0.65), (0.35, 0.65)))
+    xi, eta = np.meshgrid(np.linspace(0, 1, 60), np.linspace(0, 1, 60), indexing="ij")
+    q = lf.skewness(xi, eta)
+    return fig, {"theta1": lf.theta1, "theta2": lf.theta2, "Q_s max on the mesh": float(q.max()), "Q_s min": float(q.min())}
+
+
+def fig_meshapprox_0(cache):
+    fig, axes = _fig()
+    nums = {}
+    for ax, (a1, a2) in zip(axes, ((10.0, 200.0), (50.0, 100.0))):
+        sol = exact.radial(exact.rho_sech(a1, a2, 0.0), 0.5, 0.5)
+        plotting.plot_mesh(sol.mesh(60), ax=ax)
+        mx = sol.qs_max()
+        ax.set_title(f"alpha = ({a1:g}, {a2:g}), theta = {sol.theta:.4g}")
+        nums[f"({a1:g},{a2:g})"] = {"theta": sol.theta, "Q_s boundary": float(sol.skewness(0.5)),
+                                    "Q_s max": mx["qs"], "at R": mx["R"]}
+    return fig, nums
+
+
+def _ring_fig(a1, a2):
+    sol = exact.radial(exact.rho_sech(a1, a2, 0.25), 0.5, 0.5)
+    x, y = sol.mesh(60)
+    fig = _exact_mesh_fig(x, y, ((0.1, 0.45), (-0.175, 0.175)))
+    mx = sol.qs_max()
+    return fig, {"theta": sol.theta, "Q_s boundary": float(sol.skewness(0.5)), "Q_s at R = a":
+                 float(sol._skew_of_R(np.array([0.25]))[0][0]), "Q_s max": mx["qs"], "at R": mx["R"]}
+
+
+def fig_meshapprox_025(cache):
+    return _ring_fig(10.0, 200.0)
+
+
+def fig_meshapprox3_025(cache):
+    return _ring_fig(50.0, 100.0)
+
+
+def _numerical_fig(m, points):
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh(m, ax=a0)
+    plotting.plot_field(m, "skewness", ax=a1)
+    q = analysis.skewness(m)
+    nums = {"theta": m.theta, "residual": m.residual, "Q_s max": float(q.max())}
+    for name, (px, py) in points.items():
+        nums[f"Q_s at {name}"] = float(q[_nearest(m, px, py)])
+    return fig, nums, q
+
+
+def fig_ringmesh3PMA(cache):
+    m = cache.ring()
+    a = 0.25
+    fig, nums, q = _numerical_fig(m, {"(0,0)": (0, 0), "(a,0)": (a, 0), "(1/2,0)": (0.5, 0),
+                                      "(a/sqrt2,a/sqrt2)": (a / math.sqrt(2), a / math.sqrt(2)), "(1/2,1/2)": (0.5, 0.5)})
+    nums["paper"] = "Q^_s 1, 3.1, 1.2 at (0,0), (a,0), (1/2,0); 1, 3.3, 1 at (0,0), (a/sqrt2,a/sqrt2), (1/2,1/2)"
+    return fig, nums
+
+
+def fig_blowupPMA(cache):
+    m = cache.blowup()
+    fig, nums, q = _numerical_fig(m, {"(0,0)": (0, 0), "(1/2,0)": (0.5, 0), "(1/2,1/2)": (0.5, 0.5)})
+    jmid = int(np.argmin(np.abs(m.eta)))
+    nums["Q_s max along y = 0"] = float(q[:, jmid].max())
+    nums["Q_s max along y = x"] = float(np.diagonal(q).max())
+    nums["paper"] = "Q^_s 1 and 4.4 at (0,0), (1/2,0); max 7.1; along y = x max 3, 1.2 at the boundary"
+    return fig, nums
+
+
+def fig_mesh6(cache):
+    ex = cache.sinusoid(20.0, 100.0)
+    m = ex["m"]
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh(m, ax=a0)
+    plotting.plot_mesh(m, ax=a1, color="0.7")
+    plotting.plot_ellipses(m, ax=a1, every=3, scale=1.0)
+    return fig, {"theta": m.theta, "Q_s max": float(np.nanmax(analysis.skewness(m)))}
+
+
+def fig_metrics_example6b(cache):
+    ex = cache.sinusoid(20.0, 100.0)
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh(ex["m"], ax=a0, color="0.8")
+    plotting.plot_eigen_comparison(ex["straight_vs_linear"], ax=a0, every=2, scale=1.0, zoom=((-0.12, 0.12), (-0.12, 0.12)))
+    a0.set_title("J (red) vs J~ (black), straight part")
+    plotting.plot_mesh(ex["m"], ax=a1, color="0.8")
+    plotting.plot_eigen_comparison(ex["curved_vs_curved"], ax=a1, every=2, scale=1.0, zoom=((0.13, 0.37), (-0.3, -0.06)))
+    a1.set_title("J (red) vs J^ (black), curved part")
+    n = ex["numbers"]
+    return fig, {k: n[k] for k in ("theta", "straight_vs_linear", "curved_vs_curved", "curved_vs_linear")}
+
+
+def fig_sinemesh(cache):
+    ex = cache.sinusoid(50.0, 50.0)
+    m = ex["m"]
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh(m, ax=a0)
+    plotting.plot_mesh(m, ax=a1, color="0.8")
+    plotting.plot_eigen_comparison(ex["straight_vs_linear"], ax=a1, every=3, scale=1.0)
+    plotting.plot_eigen_comparison(ex["curved_vs_curved"], ax=a1, every=3, scale=1.0)
+    n = ex["numbers"]
+    return fig, {k: n[k] for k in ("theta", "straight_vs_linear", "curved_vs_curved", "curved_vs_linear")}
+
+
+def fig_qs_sin(cache):
+    fig, axes = _fig()
+    nums = {}
+    for ax, (a1, a2) in zip(axes, ((20.0, 100.0), (50.0, 50.0))):
+        m = cache.sinusoid(a1, a2)["m"]
+        plotting.plot_field(m, "skewness", ax=ax)
+        q = analysis.skewness(m)
+        nums[f"({a1:g},{a2:g})"] = {"theta": m.theta, "Q_s max": float(q.max()),
+                                    "Q_s max on the boundaries y = +-1/2": float(max(q[:, 0].max(), q[:, -1].max()))}
+    return fig, nums
+
+
+FIGURES: dict[str, Callable] = {
+    "fig1:map": fig_map,
+    "R1": fig_R1,
+    "shocke1": fig_shocke1,
+    "shocke3": fig_shocke3,
+    "meshapprox_0": fig_meshapprox_0,
+    "meshapprox_025": fig_meshapprox_025,
+    "meshapprox3_025": fig_meshapprox3_025,
+    "ringmesh3PMA": fig_ringmesh3PMA,
+    "blowupPMA": fig_blowupPMA,
+    "mesh6": fig_mesh6,
+    "metrics_example6b": fig_metrics_example6b,
+    "sinemesh": fig_sinemesh,
+    "qs_sin": fig_qs_sin,
+}
+
+
+class _Cache:
+    """Solves shared between figures (each is computed once)."""
+
+    def __init__(self):
+        self._d = {}
+
+    def _get(self, key, f):
+        if key not in self._d:
+            self._d[key] = f()
+        return self._d[key]
+
+    def ring(self):
+        return self._get("ring", lambda: solve(densities.ring(10, 200, 0.25), n=60, domain=SQUARE))
+
+    def blowup(self):
+        return self._get("blowup", lambda: solve(densities.blowup(50, 100), n=60, domain=SQUARE))
+
+    def shock1(self):
+        return self._get("s1", lambda: exact.linear_features(exact.periodic_shock(50.0), direction=(1, 1)))
+
+    def shocks2(self):
+        return self._get("s2", lambda: exact.linear_features(exact.periodic_shock(50.0), exact.periodic_shock(10.0, 25.0), direction=(1, 1)))
+
+    def sinusoid(self, a1, a2):
+        return self._get(("sin", a1, a2), lambda: sinusoid_example(a1, a2, n=60))
+
+
+def _fmt(v, depth=0):
+    if isinstance(v, dict):
+        return "\n".join(f"{'  ' * depth}- {k}: " + (("\n" + _fmt(x, depth + 1)) if isinstance(x, dict) else _fmt(x)) for k, x in v.items())
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def make_figures(out: str, only: Optional[list] = None, log=print, dpi: int = 110) -> dict:
+    """Write every figure (or those in ``only``) to ``out`` as PNG plus ``index.md``.
+
+    Returns a dict: label -> {"file", "numbers", "seconds"}.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = list(FIGURES) if not only else list(only)
+    unknown = [k for k in labels if k not in FIGURES]
+    if unknown:
+        raise ValueError(f"figure(s) {unknown} not recognised; choose from {list(FIGURES)}")
+    os.makedirs(out, exist_ok=True)
+    cache = _Cache()
+    done = {}
+    t_all = time.perf_counter()
+    for k, label in enumerate(labels, 1):
+        t0 = time.perf_counter()
+        fig, nums = FIGURES[label](cache)
+        name = label.replace(":", "_") + ".png"
+        fig.suptitle(label)
+        fig.savefig(os.path.join(out, name), dpi=dpi, bbox_inches="tight")
+        plt.close(fig)
+        done[label] = {"file": name, "numbers": nums, "seconds": time.perf_counter() - t0}
+        log(f"[{k:2d}/{len(labels)}] {label:18s} {done[label]['seconds']:6.2f} s -> {name}")
+    lines = ["# The paper's figures, regenerated by otmesh", "",
+             "`otmesh figures --out DIR` (Budd, Russell & Walsh, sections 2 to 5). Numbers are measured by otmesh on "
+             "the figure's mesh; `paper` lines quote the paper's own values.", ""]
+    for label, d in done.items():
+        lines += [f"## {label}", "", f"![{label}]({d['file']})", "", f"*{CAPTIONS[label]}*", "", _fmt(d["numbers"]), ""]
+    with open(os.path.join(out, "index.md"), "w") as f:
+        f.write("\n".join(lines))
+    log(f"{len(done)} figures in {time.perf_counter() - t_all:.1f} s; index: {os.path.join(out, 'index.md')}")
+    return done
