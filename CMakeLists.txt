@@ -38,7 +38,10 @@ add_library(otmesh_core STATIC
   cpp/src/profile.cpp
   cpp/src/chebyshev.cpp
   cpp/src/cumulative.cpp
-  cpp/src/radial.cpp)
+  cpp/src/radial.cpp
+  cpp/src/pma.cpp
+  cpp/src/scalar_flux.cpp
+  cpp/src/finite_volume.cpp)
 target_include_directories(otmesh_core PUBLIC cpp/include)
 target_link_libraries(otmesh_core PUBLIC Eigen3::Eigen)
 set_target_properties(otmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -65,7 +68,8 @@ if(OTMESH_BUILD_PYTHON AND Python_FOUND)
     cpp/bindings/bind_grid.cpp
     cpp/bindings/bind_density.cpp
     cpp/bindings/bind_solver.cpp
-    cpp/bindings/bind_exact.cpp)
+    cpp/bindings/bind_exact.cpp
+    cpp/bindings/bind_moving.cpp)
   target_link_libraries(_core PRIVATE otmesh_core)
   install(TARGETS _core LIBRARY DESTINATION otmesh)
 endif()

@@ -7,4 +7,5 @@ void bind_grid(pybind11::module_& m);
 void bind_density(pybind11::module_& m);
 void bind_solver(pybind11::module_& m);
 void bind_exact(pybind11::module_& m);
+void bind_moving(pybind11::module_& m);
 }  // namespace otmesh_bind

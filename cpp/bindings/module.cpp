@@ -2,9 +2,10 @@
 #include "bindings.hpp"
 
 PYBIND11_MODULE(_core, m) {
-    m.doc() = "otmesh compiled core: grids, densities and the Monge-Ampere Newton-multigrid solver, the exact radial map";
+    m.doc() = "otmesh compiled core: grids, densities and the Monge-Ampere Newton-multigrid solver, the exact radial map, moving meshes";
     otmesh_bind::bind_grid(m);
     otmesh_bind::bind_density(m);
     otmesh_bind::bind_solver(m);
     otmesh_bind::bind_exact(m);
+    otmesh_bind::bind_moving(m);
 }

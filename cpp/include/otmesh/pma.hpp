@@ -1,0 +1,72 @@
+#pragma once
+/// \file pma.hpp
+/// The parabolic Monge-Ampere equation (PMA, Budd & Williams) that relaxes a mesh in time:
+///     eps (I - gamma Lap_xi) Q_t = (rho(grad Q) det Hess Q)^(1/2),   Q = |xi|^2/2 + phi,
+/// with phi's boundary conditions per axis as in the core solver (Neumann: boundary nodes slide
+/// along their side; periodic). A step is implicit in (I - gamma Lap) and explicit in the right
+/// side, with the same nodal finite differences as the Monge-Ampere solver, so its steady states
+/// (rho det(I + H_h phi) = const) are that solver's discrete solutions. The (I - gamma Lap) solve
+/// is flexible GMRES preconditioned by the core's multigrid. Every step checks the new mesh:
+/// det(I + H_h phi) > 0 at every node and every physical cell positively oriented, else the step
+/// is refused and the previous state kept.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "otmesh/grid.hpp"
+#include "otmesh/krylov.hpp"
+#include "otmesh/multigrid.hpp"
+#include "otmesh/stencil.hpp"
+
+namespace otmesh {
+
+struct PMAOptions {
+    double eps = 0.01;           ///< relaxation time scale (smaller: the mesh follows rho faster).
+    double gamma = 0.1;          ///< smoothing length^2 of the mesh velocity (I - gamma Lap).
+    double rtol = 1e-12;         ///< relative residual of the (I - gamma Lap) solve.
+    MultigridOptions multigrid;  ///< its preconditioner.
+    KrylovOptions krylov;        ///< its FGMRES.
+};
+
+struct PMAStep {
+    bool accepted = false;   ///< false: the step would tangle the mesh; the state is unchanged.
+    double min_det = 0.0;    ///< min det(I + H_h phi) over the nodes after the step.
+    double min_area = 0.0;   ///< min signed physical cell area after the step.
+    double max_rhs = 0.0;    ///< max (rho det)^(1/2) before the step.
+    int krylov_iterations = 0;
+    std::string message;
+};
+
+class PMA {
+public:
+    PMA(const Grid& grid, PMAOptions options = {});
+    ~PMA();
+    PMA(PMA&&) noexcept;
+
+    const Grid& grid() const { return grid_; }
+    const PMAOptions& options() const { return opt_; }
+    /// phi on the unknowns (weighted mean zero).
+    const std::vector<double>& phi() const { return phi_; }
+    void set_phi(const std::vector<double>& phi);
+    /// Physical nodes x = xi + grad_h phi on the full (nx, ny) grid, row-major "ij".
+    void nodes(double* X, double* Y) const;
+    /// det(I + H_h phi) on the unknowns.
+    std::vector<double> det() const;
+    /// One step of length dt with rho given at the current full nodes (nx * ny values, > 0).
+    PMAStep step(const double* rho_full, double dt);
+
+private:
+    Grid grid_;
+    PMAOptions opt_;
+    Stencil9 H_;
+    std::unique_ptr<Multigrid> mg_;
+    std::vector<double> phi_, w_;
+};
+
+/// `passes` sweeps of the normalised nine-point filter [1 2 1; 2 4 2; 1 2 1] / 16 on full (nx, ny)
+/// node values, with the grid's boundary conditions (even reflection / wrap): the monitor
+/// smoothing of moving-mesh methods. Positive values stay positive; constants are unchanged.
+void smooth_nodes(const Grid& grid, double* values_full, int passes);
+
+}  // namespace otmesh

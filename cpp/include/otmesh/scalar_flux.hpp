@@ -1,0 +1,32 @@
+#pragma once
+/// \file scalar_flux.hpp
+/// Flux functions (f(u), g(u)) of a scalar conservation law u_t + f(u)_x + g(u)_y = mu Lap u.
+
+#include <string>
+
+namespace otmesh {
+
+enum class FluxKind {
+    BuckleyLeverett,  ///< F(u) = u^2/(u^2 + (1-u)^2); f = s F, g = s F (1 - c (1-u)^2) (section 5.2).
+    Burgers,          ///< f = g = u^2 / 2.
+    Linear,           ///< f = a u, g = b u.
+};
+
+struct ScalarFlux {
+    FluxKind kind = FluxKind::BuckleyLeverett;
+    double a = 1.0;  ///< BuckleyLeverett: the scale s (1/3 in the paper); Linear: x velocity.
+    double b = 5.0;  ///< BuckleyLeverett: the gravity coefficient c (5); Linear: y velocity.
+
+    /// f(u), g(u).
+    void eval(double u, double& f, double& g) const;
+    /// f'(u), g'(u).
+    void derivative(double u, double& fp, double& gp) const;
+    /// max |(f'(u), g'(u)) . n| over u in [lo, hi] (sampled, with a 5% margin), |n| = 1.
+    double max_speed(double lo, double hi, double nx, double ny) const;
+    /// max |(f'(u), g'(u))| over u in [lo, hi].
+    double max_speed(double lo, double hi) const;
+};
+
+FluxKind flux_kind_from_string(const std::string& name);
+
+}  // namespace otmesh

@@ -1,0 +1,155 @@
+#include "otmesh/pma.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "otmesh/ma_discretization.hpp"
+#include "otmesh/mesh.hpp"
+
+namespace otmesh {
+namespace {
+
+/// (I - gamma Lap_h) with the grid's ghost-node rules, as a folded nine-point stencil.
+Stencil9 helmholtz(const Grid& g, double gamma) {
+    Stencil9 H(g);
+    const double ax = gamma / (g.x.h() * g.x.h()), ay = gamma / (g.y.h() * g.y.h());
+    for (std::size_t k = 0; k < g.size(); ++k) {
+        H.slot(4)[k] = 1.0 + 2.0 * ax + 2.0 * ay;
+        H.slot(1)[k] = H.slot(7)[k] = -ax;  // (di = -1, dj = 0), (+1, 0)
+        H.slot(3)[k] = H.slot(5)[k] = -ay;  // (0, -1), (0, +1)
+    }
+    H.fold();
+    return H;
+}
+
+/// Unknown values from full (nx, ny) values (periodic axes drop their repeated last node).
+std::vector<double> unknowns_of(const Grid& g, const double* full) {
+    const int mx = g.x.m(), my = g.y.m(), ny = g.y.n;
+    std::vector<double> u(g.size());
+    for (int i = 0; i < mx; ++i)
+        for (int j = 0; j < my; ++j) u[std::size_t(i) * my + j] = full[std::size_t(i) * ny + j];
+    return u;
+}
+
+}  // namespace
+
+PMA::PMA(const Grid& grid, PMAOptions options) : grid_(grid), opt_(options) {
+    if (!(opt_.eps > 0.0) || !std::isfinite(opt_.eps)) throw std::invalid_argument("PMA: eps must be > 0");
+    if (!(opt_.gamma >= 0.0) || !std::isfinite(opt_.gamma))
+        throw std::invalid_argument("PMA: gamma must be >= 0");
+    H_ = helmholtz(grid_, opt_.gamma);
+    mg_ = std::make_unique<Multigrid>(H_, opt_.multigrid);
+    phi_.assign(grid_.size(), 0.0);
+    w_ = grid_.weights();
+}
+
+PMA::~PMA() = default;
+PMA::PMA(PMA&&) noexcept = default;
+
+void PMA::set_phi(const std::vector<double>& phi) {
+    if (phi.size() != grid_.size()) throw std::invalid_argument("PMA: phi has the wrong size");
+    phi_ = phi;
+}
+
+void PMA::nodes(double* X, double* Y) const {
+    const std::size_t n = grid_.size();
+    std::vector<double> px(n), py(n), pxx(n), pxy(n), pyy(n);
+    grid_derivatives(grid_, phi_.data(), px.data(), py.data(), pxx.data(), pxy.data(), pyy.data());
+    const int mx = grid_.x.m(), my = grid_.y.m();
+    for (int i = 0; i < mx; ++i)
+        for (int j = 0; j < my; ++j) {
+            const std::size_t k = std::size_t(i) * my + j;
+            px[k] += grid_.x.coord(i);
+            py[k] += grid_.y.coord(j);
+        }
+    full_nodes(grid_, px.data(), py.data(), X, Y);
+}
+
+std::vector<double> PMA::det() const {
+    const std::size_t n = grid_.size();
+    std::vector<double> px(n), py(n), pxx(n), pxy(n), pyy(n), d(n);
+    grid_derivatives(grid_, phi_.data(), px.data(), py.data(), pxx.data(), pxy.data(), pyy.data());
+    for (std::size_t k = 0; k < n; ++k) d[k] = (1.0 + pxx[k]) * (1.0 + pyy[k]) - pxy[k] * pxy[k];
+    return d;
+}
+
+PMAStep PMA::step(const double* rho_full, double dt) {
+    PMAStep out;
+    if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("PMA: dt must be finite and > 0");
+    const std::size_t n = grid_.size();
+    const std::vector<double> rho = unknowns_of(grid_, rho_full);
+    const std::vector<double> d0 = det();
+    Eigen::VectorXd b(static_cast<Eigen::Index>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!(rho[k] > 0.0) || !std::isfinite(rho[k])) {
+            std::ostringstream msg;
+            msg << "PMA: rho must be finite and > 0, got " << rho[k] << " at unknown " << k;
+            throw std::domain_error(msg.str());
+        }
+        const double r = std::sqrt(rho[k] * std::max(d0[k], 0.0));
+        out.max_rhs = std::max(out.max_rhs, r);
+        b[Eigen::Index(k)] = dt / opt_.eps * r;
+    }
+    // solve (I - gamma Lap) delta = b; phi += delta
+    Eigen::VectorXd x = b;  // good initial guess: delta ~ b for small gamma
+    auto A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { H_.apply(v.data(), y.data()); };
+    auto M = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { mg_->precondition(v.data(), y.data()); };
+    const KrylovResult kr = fgmres(A, M, b, x, opt_.rtol, opt_.krylov);
+    out.krylov_iterations = kr.iterations;
+    std::vector<double> old = phi_;
+    double mean = 0.0, wsum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        phi_[k] += x[Eigen::Index(k)];
+        mean += w_[k] * phi_[k];
+        wsum += w_[k];
+    }
+    mean /= wsum;  // only grad phi matters: keep phi's weighted mean at zero
+    for (auto& v : phi_) v -= mean;
+    const std::vector<double> d1 = det();
+    out.min_det = *std::min_element(d1.begin(), d1.end());
+    std::vector<double> X(std::size_t(grid_.x.n) * grid_.y.n), Y(X.size());
+    nodes(X.data(), Y.data());
+    const auto areas = cell_areas(grid_, X.data(), Y.data());
+    out.min_area = *std::min_element(areas.begin(), areas.end());
+    if (!kr.converged) {
+        phi_ = old;
+        out.message = "PMA: the (I - gamma Lap) solve did not converge";
+        return out;
+    }
+    if (!(out.min_det > 0.0) || !(out.min_area > 0.0)) {
+        phi_ = old;
+        std::ostringstream msg;
+        msg << "PMA: a step of dt = " << dt << " would tangle the mesh (min det(I + H phi) = "
+            << out.min_det << ", min cell area = " << out.min_area << "); state kept";
+        out.message = msg.str();
+        return out;
+    }
+    out.accepted = true;
+    return out;
+}
+
+void smooth_nodes(const Grid& g, double* v, int passes) {
+    if (passes < 0) throw std::invalid_argument("smooth_nodes: passes must be >= 0");
+    std::vector<double> u = unknowns_of(g, v), t(u.size());
+    const int mx = g.x.m(), my = g.y.m();
+    for (int p = 0; p < passes; ++p) {
+        for (int i = 0; i < mx; ++i) {
+            const int im = g.x.prev(i), ip = g.x.next(i);
+            for (int j = 0; j < my; ++j) {
+                const int jm = g.y.prev(j), jp = g.y.next(j);
+                auto at = [&](int a, int b) { return u[std::size_t(a) * my + b]; };
+                t[std::size_t(i) * my + j] =
+                    (4.0 * at(i, j) + 2.0 * (at(im, j) + at(ip, j) + at(i, jm) + at(i, jp)) +
+                     at(im, jm) + at(im, jp) + at(ip, jm) + at(ip, jp)) / 16.0;
+            }
+        }
+        u.swap(t);
+    }
+    full_values(g, u.data(), v);
+}
+
+}  // namespace otmesh
