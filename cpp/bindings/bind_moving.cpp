@@ -35,6 +35,13 @@ void otmesh_bind::bind_moving(py::module_& m) {
         .def_readwrite("eps", &PMAOptions::eps)
         .def_readwrite("gamma", &PMAOptions::gamma)
         .def_readwrite("rtol", &PMAOptions::rtol)
+        .def_property(
+            "solver", [](const PMAOptions& o) { return o.solver == PMASolver::Transform ? "transform" : "multigrid"; },
+            [](PMAOptions& o, const std::string& v) {
+                if (v == "transform") o.solver = PMASolver::Transform;
+                else if (v == "multigrid") o.solver = PMASolver::Multigrid;
+                else throw std::invalid_argument("PMA solver '" + v + "' not recognised; choose from ['transform', 'multigrid']");
+            })
         .def_readwrite("multigrid", &PMAOptions::multigrid)
         .def_readwrite("krylov", &PMAOptions::krylov);
 

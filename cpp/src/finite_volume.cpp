@@ -83,12 +83,14 @@ double MovingFV::mass() const {
     return m;
 }
 
-void MovingFV::gradients(const std::vector<double>& u, std::vector<double>& gx,
-                         std::vector<double>& gy, bool limit) const {
+void MovingFV::gradients(const std::vector<double>& u, std::vector<double>& gx, std::vector<double>& gy,
+                         std::vector<double>* lx, std::vector<double>* ly) const {
     const std::size_t nc = u.size();
     gx.assign(nc, 0.0);
     gy.assign(nc, 0.0);
+    if (lx) lx->assign(nc, 0.0), ly->assign(nc, 0.0);
     const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+#pragma omp parallel for schedule(static) if (ncx_ * ncy_ > 4096)
     for (int i = 0; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
             const std::size_t k = cell(i, j);
@@ -109,23 +111,23 @@ void MovingFV::gradients(const std::vector<double>& u, std::vector<double>& gx,
             }
             const double det = a11 * a22 - a12 * a12;
             if (!(det > 1e-14 * (a11 * a22))) continue;  // degenerate stencil: first order here
-            double g1 = (a22 * b1 - a12 * b2) / det, g2 = (a11 * b2 - a12 * b1) / det;
-            if (limit) {  // Barth-Jespersen at the four face midpoints
-                const std::size_t p[4] = {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)};
-                double phi = 1.0;
-                for (int q = 0; q < 4; ++q) {
-                    const std::size_t s = p[q], t = p[(q + 1) % 4];
-                    const double mx = 0.5 * (X_[s] + X_[t]) - cx_[k], my = 0.5 * (Y_[s] + Y_[t]) - cy_[k];
-                    const double d = g1 * mx + g2 * my;
-                    if (d > 0) phi = std::min(phi, (hi - u[k]) / d);
-                    else if (d < 0) phi = std::min(phi, (lo - u[k]) / d);
-                }
-                phi = std::max(phi, 0.0);
-                g1 *= phi;
-                g2 *= phi;
-            }
+            const double g1 = (a22 * b1 - a12 * b2) / det, g2 = (a11 * b2 - a12 * b1) / det;
             gx[k] = g1;
             gy[k] = g2;
+            if (!lx) continue;
+            // Barth-Jespersen: the reconstruction at the four face midpoints stays in [lo, hi]
+            const std::size_t p[4] = {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)};
+            double phi = 1.0;
+            for (int q = 0; q < 4; ++q) {
+                const std::size_t s0 = p[q], t0 = p[(q + 1) % 4];
+                const double mx = 0.5 * (X_[s0] + X_[t0]) - cx_[k], my = 0.5 * (Y_[s0] + Y_[t0]) - cy_[k];
+                const double d = g1 * mx + g2 * my;
+                if (d > 0) phi = std::min(phi, (hi - u[k]) / d);
+                else if (d < 0) phi = std::min(phi, (lo - u[k]) / d);
+            }
+            phi = std::max(phi, 0.0);
+            (*lx)[k] = phi * g1;
+            (*ly)[k] = phi * g2;
         }
 }
 
@@ -133,6 +135,7 @@ void MovingFV::bounds(const std::vector<double>& u, std::vector<double>& lo,
                       std::vector<double>& hi) const {
     lo = u;
     hi = u;
+#pragma omp parallel for schedule(static) if (ncx_ * ncy_ > 4096)
     for (int i = 0; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
             const std::size_t k = cell(i, j);
@@ -192,14 +195,26 @@ void MovingFV::limit_and_apply(std::vector<double>& m, const std::vector<double>
         }
 }
 
+void MovingFV::ensure_table() const {
+    const double lo = *std::min_element(u_.begin(), u_.end()), hi = *std::max_element(u_.begin(), u_.end());
+    if (flux_.t_f.empty() || lo < flux_.t_lo || hi > flux_.t_hi) {
+        flux_ = opt_.flux;
+        const double pad = 0.05 * std::max(hi - lo, 1e-3);
+        flux_.tabulate(lo - pad, hi + pad);
+    }
+}
+
 double MovingFV::max_dt() const {
+    ensure_table();
     double lo = u_[0], hi = u_[0];
     for (double v : u_) lo = std::min(lo, v), hi = std::max(hi, v);
-    const double lam = opt_.flux.max_speed(lo, hi);
+    // every face's Rusanov speed is at most |n_x| max|f'| + |n_y| max|g'| <= hypot of the two
+    const double lam = std::hypot(flux_.max_speed(lo, hi, 1.0, 0.0), flux_.max_speed(lo, hi, 0.0, 1.0));
     double dt = std::numeric_limits<double>::infinity();
     std::vector<double> s(u_.size(), 0.0);
     auto add = [&](std::size_t k, double len, double d) {
-        s[k] += lam * len + (d > 0 ? opt_.mu * len / d : 0.0);
+        (void)d;  // diffusion is implicit: it does not bound the step
+        s[k] += lam * len;
     };
     for (int i = 0; i <= ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
@@ -233,12 +248,11 @@ double MovingFV::max_dt() const {
 }
 
 double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vector<double>& out) const {
-    const ScalarFlux& F = opt_.flux;
+    const ScalarFlux& F = flux_;
     const double mu = opt_.mu;
     const bool ho = opt_.second_order;
-    std::vector<double> gx, gy, hx, hy;
-    gradients(u, gx, gy, true);
-    if (ho && mu > 0) gradients(u, hx, hy, false);
+    std::vector<double> hx, hy, gx, gy;  // raw and limited gradients
+    gradients(u, hx, hy, &gx, &gy);
     const std::size_t nc = u.size();
     std::vector<double> m(nc);
     for (std::size_t k = 0; k < nc; ++k) m[k] = u[k] * area_[k];
@@ -255,7 +269,8 @@ double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vecto
         const double lam = F.max_speed(uL, uR, nx, ny);
         const double dx = cx_[R] - cx_[L], dy = cy_[R] - cy_[L], d = std::hypot(dx, dy);
         low = dt * len * (0.5 * ((fL + fR) * nx + (gL + gR) * ny) - 0.5 * lam * (uR - uL));
-        low -= dt * mu * len * (uR - uL) / d;
+        // the two-point part of diffusion, mu |e| (uR - uL) / d, is implicit (diffuse()); only
+        // the non-orthogonal correction of the consistent face gradient is explicit, below
         if (!ho) {
             high = low;
             return;
@@ -273,7 +288,7 @@ double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vecto
             const double corr = (uR - uL) / d - (gfx * ex + gfy * ey);
             gfx += corr * ex;
             gfy += corr * ey;
-            high -= dt * mu * (gfx * nAx + gfy * nAy);
+            high -= dt * mu * (gfx * nAx + gfy * nAy - len * (uR - uL) / d);
         }
     };
     auto wall = [&](std::size_t K, double nOx, double nOy) {  // outward normal (length |e|)
@@ -283,38 +298,49 @@ double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vecto
         m[K] -= out_mass;
         boundary += out_mass;
     };
+    std::vector<double> Lx(Ax.size(), 0.0), Ly(Ay.size(), 0.0);  // low-order face masses
+#pragma omp parallel for schedule(static) if (ncx_ * ncy_ > 4096)
+    for (int i = 1; i < ncx_; ++i)
+        for (int j = 0; j < ncy_; ++j) {
+            const std::size_t a = node(i, j), b = node(i, j + 1), f = std::size_t(i) * ncy_ + j;
+            double lo, hi;
+            face(cell(i - 1, j), cell(i, j), a, b, Y_[b] - Y_[a], -(X_[b] - X_[a]), lo, hi);
+            Lx[f] = lo;
+            Ax[f] = hi - lo;
+        }
+#pragma omp parallel for schedule(static) if (ncx_ * ncy_ > 4096)
+    for (int i = 0; i < ncx_; ++i)
+        for (int j = 1; j < ncy_; ++j) {
+            const std::size_t a = node(i, j), b = node(i + 1, j), f = std::size_t(i) * (ncy_ + 1) + j;
+            double lo, hi;
+            face(cell(i, j - 1), cell(i, j), a, b, -(Y_[b] - Y_[a]), X_[b] - X_[a], lo, hi);
+            Ly[f] = lo;
+            Ay[f] = hi - lo;
+        }
     for (int i = 0; i <= ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
-            const std::size_t a = node(i, j), b = node(i, j + 1);
+            const std::size_t a = node(i, j), b = node(i, j + 1), f = std::size_t(i) * ncy_ + j;
             const double nAx = Y_[b] - Y_[a], nAy = -(X_[b] - X_[a]);
             if (i == 0) {
                 wall(cell(0, j), -nAx, -nAy);
             } else if (i == ncx_) {
                 wall(cell(ncx_ - 1, j), nAx, nAy);
             } else {
-                const std::size_t L = cell(i - 1, j), R = cell(i, j);
-                double lo, hi;
-                face(L, R, a, b, nAx, nAy, lo, hi);
-                m[L] -= lo;
-                m[R] += lo;
-                Ax[std::size_t(i) * ncy_ + j] = hi - lo;
+                m[cell(i - 1, j)] -= Lx[f];
+                m[cell(i, j)] += Lx[f];
             }
         }
     for (int i = 0; i < ncx_; ++i)
         for (int j = 0; j <= ncy_; ++j) {
-            const std::size_t a = node(i, j), b = node(i + 1, j);
+            const std::size_t a = node(i, j), b = node(i + 1, j), f = std::size_t(i) * (ncy_ + 1) + j;
             const double nAx = -(Y_[b] - Y_[a]), nAy = X_[b] - X_[a];
             if (j == 0) {
                 wall(cell(i, 0), -nAx, -nAy);
             } else if (j == ncy_) {
                 wall(cell(i, ncy_ - 1), nAx, nAy);
             } else {
-                const std::size_t L = cell(i, j - 1), R = cell(i, j);
-                double lo, hi;
-                face(L, R, a, b, nAx, nAy, lo, hi);
-                m[L] -= lo;
-                m[R] += lo;
-                Ay[std::size_t(i) * (ncy_ + 1) + j] = hi - lo;
+                m[cell(i, j - 1)] -= Ly[f];
+                m[cell(i, j)] += Ly[f];
             }
         }
     if (ho) {
@@ -341,6 +367,7 @@ FVStepInfo MovingFV::step(double dt) {
     const double b1 = euler_stage(u_, dt, u1);
     const double b2 = euler_stage(u1, dt, u2);
     for (std::size_t k = 0; k < u_.size(); ++k) u_[k] = 0.5 * (u_[k] + u2[k]);
+    if (opt_.mu > 0) diffuse(dt);
     info.dt = dt;
     info.boundary_mass = 0.5 * (b1 + b2);
     outflow_ += info.boundary_mass;
@@ -412,7 +439,10 @@ int MovingFV::remap(const double* Xn, const double* Yn) {
             std::vector<double> a_geo;
             geometry(Xa.data(), Ya.data(), a_geo, cx_, cy_);  // centroids of the substep's start mesh
         }
-        gradients(u_, gx, gy, true);
+        {
+            std::vector<double> rx, ry;
+            gradients(u_, rx, ry, &gx, &gy);
+        }
         bounds(u_, lo, hi);
         swept(Xa.data(), Ya.data(), Xb.data(), Yb.data(), sx, sy);
         for (std::size_t k = 0; k < nc; ++k) {
@@ -463,9 +493,103 @@ int MovingFV::remap(const double* Xn, const double* Yn) {
     return substeps;
 }
 
+void MovingFV::diffuse(double dt) {
+    // backward Euler for the two-point flux T (u_N - u_K), T = mu |e| / d: (|K| + dt sum T) u_K -
+    // dt sum T u_N = |K| u*_K. The matrix is symmetric positive definite and an M-matrix, so the
+    // solution is a convex combination of u* (no new extrema). Jacobi-preconditioned CG solves it;
+    // the update is then applied in flux form from that solution, so mass is conserved exactly
+    // whatever the solver's residual.
+    const std::size_t nc = u_.size();
+    std::vector<double> Tx(std::size_t(ncx_ + 1) * ncy_, 0.0), Ty(std::size_t(ncx_) * (ncy_ + 1), 0.0);
+    for (int i = 1; i < ncx_; ++i)
+        for (int j = 0; j < ncy_; ++j) {
+            const std::size_t a = node(i, j), b = node(i, j + 1), L = cell(i - 1, j), R = cell(i, j);
+            Tx[std::size_t(i) * ncy_ + j] = opt_.mu * std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]) /
+                                             std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+        }
+    for (int i = 0; i < ncx_; ++i)
+        for (int j = 1; j < ncy_; ++j) {
+            const std::size_t a = node(i, j), b = node(i + 1, j), L = cell(i, j - 1), R = cell(i, j);
+            Ty[std::size_t(i) * (ncy_ + 1) + j] = opt_.mu * std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]) /
+                                                   std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+        }
+    // y = L v (the two-point Laplacian's flux divergence, sum T (v_K - v_N))
+    auto lap = [&](const std::vector<double>& v, std::vector<double>& y) {
+        std::fill(y.begin(), y.end(), 0.0);
+        for (int i = 1; i < ncx_; ++i)
+            for (int j = 0; j < ncy_; ++j) {
+                const std::size_t L = cell(i - 1, j), R = cell(i, j);
+                const double f = Tx[std::size_t(i) * ncy_ + j] * (v[L] - v[R]);
+                y[L] += f;
+                y[R] -= f;
+            }
+        for (int i = 0; i < ncx_; ++i)
+            for (int j = 1; j < ncy_; ++j) {
+                const std::size_t L = cell(i, j - 1), R = cell(i, j);
+                const double f = Ty[std::size_t(i) * (ncy_ + 1) + j] * (v[L] - v[R]);
+                y[L] += f;
+                y[R] -= f;
+            }
+    };
+    std::vector<double> diag(nc), ones(nc, 1.0), tmp(nc);
+    {
+        // diagonal of L: sum of T over the faces of K (L applied to unit vectors, all at once)
+        std::fill(diag.begin(), diag.end(), 0.0);
+        for (int i = 1; i < ncx_; ++i)
+            for (int j = 0; j < ncy_; ++j) {
+                const double T = Tx[std::size_t(i) * ncy_ + j];
+                diag[cell(i - 1, j)] += T;
+                diag[cell(i, j)] += T;
+            }
+        for (int i = 0; i < ncx_; ++i)
+            for (int j = 1; j < ncy_; ++j) {
+                const double T = Ty[std::size_t(i) * (ncy_ + 1) + j];
+                diag[cell(i, j - 1)] += T;
+                diag[cell(i, j)] += T;
+            }
+    }
+    std::vector<double> x = u_, b(nc), r(nc), z(nc), p(nc), q(nc);
+    for (std::size_t k = 0; k < nc; ++k) b[k] = area_[k] * u_[k];
+    auto A = [&](const std::vector<double>& v, std::vector<double>& y) {
+        lap(v, y);
+        for (std::size_t k = 0; k < nc; ++k) y[k] = area_[k] * v[k] + dt * y[k];
+    };
+    A(x, q);
+    double bnorm = 0.0, rz = 0.0;
+    for (std::size_t k = 0; k < nc; ++k) {
+        r[k] = b[k] - q[k];
+        z[k] = r[k] / (area_[k] + dt * diag[k]);
+        p[k] = z[k];
+        rz += r[k] * z[k];
+        bnorm = std::max(bnorm, std::fabs(b[k]));
+    }
+    for (int it = 0; it < 500; ++it) {
+        double rmax = 0.0;
+        for (double v : r) rmax = std::max(rmax, std::fabs(v));
+        if (rmax <= 1e-12 * bnorm) break;  // bounds hold to ~1e-12; mass exactly (flux form)
+        A(p, q);
+        double pq = 0.0;
+        for (std::size_t k = 0; k < nc; ++k) pq += p[k] * q[k];
+        const double alpha = rz / pq;
+        double rz_new = 0.0;
+        for (std::size_t k = 0; k < nc; ++k) {
+            x[k] += alpha * p[k];
+            r[k] -= alpha * q[k];
+            z[k] = r[k] / (area_[k] + dt * diag[k]);
+            rz_new += r[k] * z[k];
+        }
+        const double beta = rz_new / rz;
+        rz = rz_new;
+        for (std::size_t k = 0; k < nc; ++k) p[k] = z[k] + beta * p[k];
+    }
+    lap(x, tmp);  // fluxes from the implicit solution, applied conservatively
+    for (std::size_t k = 0; k < nc; ++k) u_[k] -= dt * tmp[k] / area_[k];
+    (void)ones;
+}
+
 void MovingFV::node_gradient(double* ux, double* uy) const {
     std::vector<double> gx, gy;
-    gradients(u_, gx, gy, false);
+    gradients(u_, gx, gy, nullptr, nullptr);
     for (int i = 0; i <= ncx_; ++i)
         for (int j = 0; j <= ncy_; ++j) {
             double sx = 0, sy = 0;

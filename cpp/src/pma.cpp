@@ -1,6 +1,7 @@
 #include "otmesh/pma.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,14 +36,69 @@ std::vector<double> unknowns_of(const Grid& g, const double* full) {
     return u;
 }
 
+/// The 1-D operator -d^2/dx^2 of an axis on its unknowns (ghost rules folded in), as
+/// T = V diag(lambda) V^-1 with V = W^-1/2 Q from the symmetric W^1/2 T W^-1/2 (W: trapezoid
+/// weights, which make the reflected Neumann operator self-adjoint).
+struct Axis1D {
+    Eigen::MatrixXd V, Vinv;
+    Eigen::VectorXd lambda;
+};
+
+Axis1D diagonalise(const Axis& a) {
+    const int m = a.m();
+    const double ih2 = 1.0 / (a.h() * a.h());
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i) {
+        T(i, i) += 2.0 * ih2;
+        T(i, a.prev(i)) -= ih2;
+        T(i, a.next(i)) -= ih2;
+    }
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(m);
+    if (a.bc == Boundary::Neumann) w(0) = w(m - 1) = 0.5;
+    const Eigen::VectorXd s = w.cwiseSqrt(), si = s.cwiseInverse();
+    const Eigen::MatrixXd S = s.asDiagonal() * T * si.asDiagonal();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()));
+    Axis1D out;
+    out.lambda = es.eigenvalues();
+    out.V = si.asDiagonal() * es.eigenvectors();
+    out.Vinv = es.eigenvectors().transpose() * s.asDiagonal();
+    return out;
+}
+
 }  // namespace
+
+struct PMA::Transform {
+    Axis1D x, y;
+    Eigen::MatrixXd scale;  ///< 1 / (1 + gamma (lambda_x + lambda_y))
+    using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    /// u = (I - gamma Lap)^-1 b on the unknowns (row-major i * my + j).
+    void solve(const double* b, double* u) const {
+        const Eigen::Index mx = x.lambda.size(), my = y.lambda.size();
+        Eigen::Map<const RowMat> B(b, mx, my);
+        Eigen::Map<RowMat> U(u, mx, my);
+        RowMat C = x.Vinv * B * y.Vinv.transpose();
+        C.array() *= scale.array();
+        U = x.V * C * y.V.transpose();
+    }
+};
 
 PMA::PMA(const Grid& grid, PMAOptions options) : grid_(grid), opt_(options) {
     if (!(opt_.eps > 0.0) || !std::isfinite(opt_.eps)) throw std::invalid_argument("PMA: eps must be > 0");
     if (!(opt_.gamma >= 0.0) || !std::isfinite(opt_.gamma))
         throw std::invalid_argument("PMA: gamma must be >= 0");
     H_ = helmholtz(grid_, opt_.gamma);
-    mg_ = std::make_unique<Multigrid>(H_, opt_.multigrid);
+    if (opt_.solver == PMASolver::Multigrid) {
+        mg_ = std::make_unique<Multigrid>(H_, opt_.multigrid);
+    } else {
+        tr_ = std::make_unique<Transform>();
+        tr_->x = diagonalise(grid_.x);
+        tr_->y = diagonalise(grid_.y);
+        const Eigen::Index mx = tr_->x.lambda.size(), my = tr_->y.lambda.size();
+        tr_->scale.resize(mx, my);
+        for (Eigen::Index i = 0; i < mx; ++i)
+            for (Eigen::Index j = 0; j < my; ++j)
+                tr_->scale(i, j) = 1.0 / (1.0 + opt_.gamma * (tr_->x.lambda(i) + tr_->y.lambda(j)));
+    }
     phi_.assign(grid_.size(), 0.0);
     w_ = grid_.weights();
 }
@@ -96,9 +152,15 @@ PMAStep PMA::step(const double* rho_full, double dt) {
     }
     // solve (I - gamma Lap) delta = b; phi += delta
     Eigen::VectorXd x = b;  // good initial guess: delta ~ b for small gamma
-    auto A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { H_.apply(v.data(), y.data()); };
-    auto M = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { mg_->precondition(v.data(), y.data()); };
-    const KrylovResult kr = fgmres(A, M, b, x, opt_.rtol, opt_.krylov);
+    KrylovResult kr;
+    if (tr_) {
+        tr_->solve(b.data(), x.data());
+        kr.converged = true;
+    } else {
+        auto A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { H_.apply(v.data(), y.data()); };
+        auto M = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) { mg_->precondition(v.data(), y.data()); };
+        kr = fgmres(A, M, b, x, opt_.rtol, opt_.krylov);
+    }
     out.krylov_iterations = kr.iterations;
     std::vector<double> old = phi_;
     double mean = 0.0, wsum = 0.0;

@@ -45,15 +45,38 @@ void ScalarFlux::derivative(double u, double& fp, double& gp) const {
 
 double ScalarFlux::max_speed(double lo, double hi, double nx, double ny) const {
     if (lo > hi) std::swap(lo, hi);
+    if (kind == FluxKind::Linear) return std::fabs(a * nx + b * ny);
+    if (!t_f.empty() && lo >= t_lo && hi <= t_hi) {
+        const int n = int(t_f.size());
+        const int i0 = std::min(n - 1, int((lo - t_lo) / t_h)), i1 = std::min(n - 1, int((hi - t_lo) / t_h));
+        double mf = 0.0, mg = 0.0;
+        for (int i = i0; i <= i1; ++i) mf = std::max(mf, t_f[i]), mg = std::max(mg, t_g[i]);
+        return std::fabs(nx) * mf + std::fabs(ny) * mg;
+    }
     double s = 0.0;
-    const int k = (kind == FluxKind::Linear) ? 1 : (hi > lo ? 6 : 1);
-    for (int i = 0; i <= k; ++i) {
-        const double u = lo + (hi - lo) * i / k;
+    for (int i = 0; i <= 16; ++i) {
+        const double u = lo + (hi - lo) * i / 16.0;
         double fp, gp;
         derivative(u, fp, gp);
-        s = std::max(s, std::fabs(fp * nx + gp * ny));
+        s = std::max(s, std::fabs(fp) * std::fabs(nx) + std::fabs(gp) * std::fabs(ny));
     }
     return 1.05 * s;
+}
+
+void ScalarFlux::tabulate(double lo, double hi, int bins) {
+    if (!(hi > lo)) hi = lo + 1e-12;
+    t_lo = lo;
+    t_hi = hi;
+    t_h = (hi - lo) / bins;
+    t_f.assign(std::size_t(bins), 0.0);
+    t_g.assign(std::size_t(bins), 0.0);
+    for (int i = 0; i < bins; ++i)
+        for (int k = 0; k <= 8; ++k) {
+            double fp, gp;
+            derivative(lo + t_h * (i + k / 8.0), fp, gp);
+            t_f[i] = std::max(t_f[i], 1.05 * std::fabs(fp));
+            t_g[i] = std::max(t_g[i], 1.05 * std::fabs(gp));
+        }
 }
 
 double ScalarFlux::max_speed(double lo, double hi) const {

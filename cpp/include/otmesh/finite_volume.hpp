@@ -10,12 +10,15 @@
 ///   each cell's area, so the geometric conservation law holds exactly (a constant stays constant)
 ///   and mass moves only between neighbours. Large motions are split into substeps.
 /// - PDE step: cell averages, least-squares gradients with the Barth-Jespersen limiter at face
-///   midpoints, the Rusanov (local Lax-Friedrichs) flux, diffusion by the consistent face gradient
-///   (the centroid difference plus the averaged gradient's tangential part), SSP-RK2 in time.
+///   midpoints, the Rusanov (local Lax-Friedrichs) flux, SSP-RK2 in time for advection; diffusion
+///   split off: its two-point part mu |e| (u_N - u_K) / d implicit (backward Euler, an M-matrix, so
+///   the moving mesh's tiny cells do not limit the step), the non-orthogonal correction of the
+///   consistent face gradient explicit inside the flux-corrected advection.
 /// - Bounds: every forward-Euler stage and every remap substep is flux-corrected (Zalesak): the
-///   first-order scheme (Rusanov on averages, two-point diffusion, donor-cell remap) is monotone
-///   under the step bound, and the second-order corrections are limited so each cell stays within
-///   the range of its neighbourhood. u therefore stays in its physical range (e.g. [0, 1]).
+///   first-order scheme (Rusanov on averages, donor-cell remap) is monotone under the step bound,
+///   and the second-order corrections are limited so each cell stays within the range of its
+///   neighbourhood; the implicit diffusion is a convex combination. u therefore stays in its
+///   physical range (e.g. [0, 1]).
 /// - Boundaries are the fixed sides of the domain: no diffusive flux; the advective flux leaves
 ///   with the boundary cell's value (F(u) . n), and is accounted in boundary_outflow().
 
@@ -78,6 +81,8 @@ public:
 private:
     int ncx_, ncy_;
     FVOptions opt_;
+    mutable ScalarFlux flux_;  ///< opt_.flux, tabulated on the state's range (ensure_table())
+    void ensure_table() const;
     std::vector<double> X_, Y_, u_, area_, cx_, cy_;
     double outflow_ = 0.0;
 
@@ -85,8 +90,11 @@ private:
     std::size_t cell(int i, int j) const { return std::size_t(i) * ncy_ + j; }
     void geometry(const double* X, const double* Y, std::vector<double>& area, std::vector<double>& cx,
                   std::vector<double>& cy) const;
+    /// least-squares gradients; when lx, ly are given also the Barth-Jespersen limited ones.
     void gradients(const std::vector<double>& u, std::vector<double>& gx, std::vector<double>& gy,
-                   bool limit) const;
+                   std::vector<double>* lx, std::vector<double>* ly) const;
+    /// one backward-Euler step of the two-point diffusion (see the .cpp).
+    void diffuse(double dt);
     void bounds(const std::vector<double>& u, std::vector<double>& lo, std::vector<double>& hi) const;
     double euler_stage(const std::vector<double>& u, double dt, std::vector<double>& out) const;
     void limit_and_apply(std::vector<double>& mass, const std::vector<double>& area_new,

@@ -5,8 +5,10 @@
 /// with phi's boundary conditions per axis as in the core solver (Neumann: boundary nodes slide
 /// along their side; periodic). A step is implicit in (I - gamma Lap) and explicit in the right
 /// side, with the same nodal finite differences as the Monge-Ampere solver, so its steady states
-/// (rho det(I + H_h phi) = const) are that solver's discrete solutions. The (I - gamma Lap) solve
-/// is flexible GMRES preconditioned by the core's multigrid. Every step checks the new mesh:
+/// (rho det(I + H_h phi) = const) are that solver's discrete solutions. (I - gamma Lap) is
+/// inverted exactly by fast diagonalisation (the grid is a tensor product: the 1-D second
+/// difference of each axis, with its reflection or wrap, is diagonalised once), or by flexible
+/// GMRES preconditioned by the core's multigrid. Every step checks the new mesh:
 /// det(I + H_h phi) > 0 at every node and every physical cell positively oriented, else the step
 /// is refused and the previous state kept.
 
@@ -21,10 +23,16 @@
 
 namespace otmesh {
 
+enum class PMASolver {
+    Transform,  ///< fast diagonalisation: exact, the 1-D operators' eigenvectors along each axis.
+    Multigrid,  ///< flexible GMRES preconditioned by the core's multigrid, to rtol.
+};
+
 struct PMAOptions {
-    double eps = 0.01;           ///< relaxation time scale (smaller: the mesh follows rho faster).
+    double eps = 1.0;            ///< relaxation time scale (smaller: the mesh follows rho faster).
     double gamma = 0.1;          ///< smoothing length^2 of the mesh velocity (I - gamma Lap).
-    double rtol = 1e-12;         ///< relative residual of the (I - gamma Lap) solve.
+    PMASolver solver = PMASolver::Transform;  ///< how (I - gamma Lap) is inverted.
+    double rtol = 1e-10;         ///< relative residual of the multigrid solve.
     MultigridOptions multigrid;  ///< its preconditioner.
     KrylovOptions krylov;        ///< its FGMRES.
 };
@@ -61,6 +69,8 @@ private:
     PMAOptions opt_;
     Stencil9 H_;
     std::unique_ptr<Multigrid> mg_;
+    struct Transform;
+    std::unique_ptr<Transform> tr_;
     std::vector<double> phi_, w_;
 };
 

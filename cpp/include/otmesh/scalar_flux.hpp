@@ -3,6 +3,7 @@
 /// Flux functions (f(u), g(u)) of a scalar conservation law u_t + f(u)_x + g(u)_y = mu Lap u.
 
 #include <string>
+#include <vector>
 
 namespace otmesh {
 
@@ -16,13 +17,19 @@ struct ScalarFlux {
     FluxKind kind = FluxKind::BuckleyLeverett;
     double a = 1.0;  ///< BuckleyLeverett: the scale s (1/3 in the paper); Linear: x velocity.
     double b = 5.0;  ///< BuckleyLeverett: the gravity coefficient c (5); Linear: y velocity.
+    double t_lo = 0.0, t_hi = 0.0, t_h = 0.0;
+    std::vector<double> t_f, t_g;  ///< per-bin max |f'|, |g'|
 
     /// f(u), g(u).
     void eval(double u, double& f, double& g) const;
     /// f'(u), g'(u).
     void derivative(double u, double& fp, double& gp) const;
-    /// max |(f'(u), g'(u)) . n| over u in [lo, hi] (sampled, with a 5% margin), |n| = 1.
+    /// An upper bound of |(f'(u), g'(u)) . n| over u in [lo, hi], |n| = 1: |n_x| max|f'| +
+    /// |n_y| max|g'| over the table bins that [lo, hi] touches (see tabulate()).
     double max_speed(double lo, double hi, double nx, double ny) const;
+    /// Tabulate max |f'|, max |g'| on `bins` bins of [lo, hi] (each bin's max sampled at 9 points,
+    /// plus 5%); values outside fall back to sampling. Called by the solver for the data's range.
+    void tabulate(double lo, double hi, int bins = 64);
     /// max |(f'(u), g'(u))| over u in [lo, hi].
     double max_speed(double lo, double hi) const;
 };
