@@ -205,6 +205,25 @@ def build_parser() -> argparse.ArgumentParser:
         "computes, the paper's approximation where it used one, and whether they agree (and why not).",
     )
     tp.add_argument("--json", action="store_true", help="print the rows as JSON (for machines)")
+    bp = sub.add_parser(
+        "bl",
+        help="run the Buckley-Leverett moving-mesh example of section 5.2",
+        description="Solve u_t + f(u)_x + g(u)_y = mu Lap u (the Buckley-Leverett problem of section 5.2) "
+        "on an n x n mesh that follows the front by PMA (or a uniform mesh with --uniform), and save the "
+        "final mesh nodes x, y ((n+1) x (n+1)), cell averages u (n x n) and t to a .npz file.",
+        epilog="examples:\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz --frames frames/\n"
+        "  otmesh bl --n 160 --uniform --out uniform160.npz",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    bp.add_argument("--n", type=int, default=80, help="cells per axis (default 80)")
+    bp.add_argument("--t-end", type=float, default=0.4, help="final time (default 0.4)")
+    bp.add_argument("--out", help="save x, y, u, t to this .npz file")
+    bp.add_argument("--frames", help="save a picture of the mesh and u at 20 times into this directory")
+    bp.add_argument("--uniform", action="store_true", help="keep the mesh uniform (the baseline)")
+    bp.add_argument("--eps", type=float, default=1.0, help="PMA relaxation time scale (default 1)")
+    bp.add_argument("--gamma", type=float, default=0.1, help="PMA smoothing of the mesh velocity (default 0.1)")
+    bp.add_argument("--smoothing", type=int, default=4, help="passes of the monitor filter (default 4)")
+    bp.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
     fp = sub.add_parser(
         "figures",
         help="regenerate the paper's figures as PNG files with an index",
@@ -218,6 +237,57 @@ def build_parser() -> argparse.ArgumentParser:
     fp.add_argument("--only", nargs="+", metavar="LABEL", help="just these figures (labels as in the paper)")
     fp.add_argument("--dpi", type=int, default=110, help="resolution of the PNG files (default 110)")
     return p
+
+
+def _bl(a) -> int:
+    from . import buckley_leverett as bl
+
+    if a.out and not a.out.lower().endswith(".npz"):
+        raise ValueError(f"--out must be a .npz file, got {a.out!r}")
+    show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
+    t0 = time.perf_counter()
+
+    def progress(t, T, steps):
+        frac = t / T
+        el = time.perf_counter() - t0
+        left = el * (1 - frac) / frac if frac > 0.01 else float("nan")
+        done = int(round(24 * frac))
+        eta = f"{left:5.1f}s left" if left == left else "  ...     "
+        sys.stderr.write(f"\r[{'#' * done}{'-' * (24 - done)}] t = {t:.4f} / {T:g}, step {steps:6d}, {eta}")
+
+    snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
+    r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing,
+               snapshot_times=snaps, progress=progress if show else None)
+    if show:
+        sys.stderr.write("\n")
+    if a.out:
+        r.save(a.out)
+    if a.frames:
+        import os
+
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from .plotting import plot_mesh
+
+        os.makedirs(a.frames, exist_ok=True)
+        for k, s in enumerate(r.snapshots):
+            fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 5))
+            plot_mesh((s["x"], s["y"]), ax=ax0, linewidth=0.3)
+            pc = ax1.pcolormesh(s["x"], s["y"], s["u"], shading="flat", vmin=0, vmax=1)
+            fig.colorbar(pc, ax=ax1, label="u")
+            ax1.set_aspect("equal")
+            fig.suptitle(f"Buckley-Leverett, t = {s['t']:.3f}")
+            fig.savefig(os.path.join(a.frames, f"frame_{k:03d}.png"), dpi=80, bbox_inches="tight")
+            plt.close(fig)
+    kind = "uniform" if a.uniform else "adaptive"
+    print(f"bl {kind} {a.n}x{a.n}: t = {r.t:.4g}, {r.pde_steps} PDE steps, {r.pma_steps} PMA steps, "
+          f"{r.seconds:.2f} s, mass error {r.mass_error:.1e}, u in [{r.min_u:.2e}, {r.max_u:.12g}], "
+          f"min cell area {r.min_cell_area:.2e}" + (f", saved {a.out}" if a.out else "")
+          + (f", frames in {a.frames}" if a.frames else ""))
+    return 0
 
 
 def _figures(a) -> int:
@@ -250,6 +320,11 @@ def main(argv=None) -> int:
         return 2
     if a.command == "tables":
         return _tables(a)
+    if a.command == "bl":
+        try:
+            return _bl(a)
+        except ValueError as e:
+            parser.exit(2, f"otmesh: error: {e}\n")
     if a.command == "figures":
         try:
             return _figures(a)

@@ -20,3 +20,24 @@ class ConvergenceError(RuntimeError):
         super().__init__(message)
         self.history = np.asarray(history, dtype=float)
         self.result = result
+
+
+class MovingMeshError(ValueError):
+    """A moving-mesh step was refused: it would tangle the mesh, break the step bound (CFL), or
+    the density or state was not valid. The solver's state is the last good one.
+
+    Attributes
+    ----------
+    step : int
+        The step (counted from 1) that was refused.
+    value : float
+        The offending value (the time step, the density value, ...).
+    state : object
+        The last good state (the solver itself, or a partial result of a run).
+    """
+
+    def __init__(self, message: str, step: int, value=None, state=None):
+        super().__init__(message)
+        self.step = int(step)
+        self.value = value
+        self.state = state

@@ -1,0 +1,164 @@
+"""Scalar conservation laws with diffusion on a moving quadrilateral mesh (section 5.2).
+
+    u_t + f(u)_x + g(u)_y = mu Lap u
+
+:class:`ConservationLaw` holds cell averages u on the (nx-1) x (ny-1) cells of a mesh of nodes
+(x, y) (nx, ny). ``remap(x, y)`` moves the mesh, carrying u conservatively (swept-area fluxes:
+the geometric conservation law holds exactly); ``step(dt)`` advances the PDE on the current mesh
+(second-order MUSCL / Rusanov / SSP-RK2 for advection, implicit two-point diffusion, flux-corrected
+so u stays within the range of its neighbourhood). The hot loops are C++ (finite_volume.hpp).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _checks, _core
+from .errors import MovingMeshError
+
+__all__ = ["ConservationLaw", "FLUXES", "cell_averages"]
+
+FLUXES = ("buckley_leverett", "burgers", "linear")
+
+
+def cell_averages(f, x, y, q: int = 8) -> np.ndarray:
+    """Averages of f(x, y) over the quadrilateral cells of the nodes (x, y), by q x q midpoint
+    quadrature in each cell's bilinear map (exact for piecewise-constant data up to O(1/q^2))."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    s = (np.arange(q) + 0.5) / q
+    a, b = np.meshgrid(s, s, indexing="ij")
+    P = [(x[:-1, :-1], y[:-1, :-1]), (x[1:, :-1], y[1:, :-1]), (x[1:, 1:], y[1:, 1:]), (x[:-1, 1:], y[:-1, 1:])]
+    E = lambda v: v[..., None, None]
+    wts = [(1 - a) * (1 - b), a * (1 - b), a * b, (1 - a) * b]
+    xs = sum(E(p[0]) * w for p, w in zip(P, wts))
+    ys = sum(E(p[1]) * w for p, w in zip(P, wts))
+    xa = (1 - b) * E(P[1][0] - P[0][0]) + b * E(P[2][0] - P[3][0])
+    xb = (1 - a) * E(P[3][0] - P[0][0]) + a * E(P[2][0] - P[1][0])
+    ya = (1 - b) * E(P[1][1] - P[0][1]) + b * E(P[2][1] - P[3][1])
+    yb = (1 - a) * E(P[3][1] - P[0][1]) + a * E(P[2][1] - P[1][1])
+    w = xa * yb - xb * ya
+    vals = np.asarray(f(xs, ys), dtype=np.float64)
+    return np.ascontiguousarray((vals * w).sum((-1, -2)) / w.sum((-1, -2)))
+
+
+class ConservationLaw:
+    """Cell averages of u on a moving mesh of the rectangle's fixed boundary.
+
+    Parameters
+    ----------
+    cells : int or (int, int)
+        Cells per axis.
+    flux : "buckley_leverett", "burgers" or "linear"
+        buckley_leverett: F = u^2/(u^2 + (1-u)^2), f = a F, g = a F (1 - b (1-u)^2) (defaults
+        a = 1/3, b = 5: section 5.2); linear: f = a u, g = b u; burgers: f = g = u^2/2.
+    mu : float
+        Diffusion coefficient (>= 0).
+    a, b : float, optional
+        Flux parameters (see above).
+    cfl : float
+        Fraction (0, 1] of the monotone step bound used by :meth:`max_dt` (default 0.9).
+    second_order : bool
+        False: the first-order (monotone) scheme alone.
+    """
+
+    def __init__(self, cells, flux="buckley_leverett", mu: float = 0.0, *, a=None, b=None, cfl: float = 0.9,
+                 second_order: bool = True, domain=((0.0, 1.0), (0.0, 1.0))):
+        ncx, ncy = (int(v) for v in _checks.pair(cells, "cells"))
+        if ncx < 2 or ncy < 2:
+            raise ValueError(f"need at least 2 cells per axis, got {(ncx, ncy)}")
+        kind = _checks.choice(flux, "flux", FLUXES)
+        defaults = {"buckley_leverett": (1 / 3, 5.0), "linear": (1.0, 0.0), "burgers": (0.0, 0.0)}[kind]
+        fa = defaults[0] if a is None else _checks.finite(a, "a")
+        fb = defaults[1] if b is None else _checks.finite(b, "b")
+        opt = _core.FVOptions()
+        opt.mu = _checks.positive(mu, "mu", allow_zero=True)
+        opt.flux = _core.ScalarFlux(kind, fa, fb)
+        c = _checks.positive(cfl, "cfl")
+        if c > 1:
+            raise ValueError(f"cfl must be in (0, 1], got {c}")
+        opt.cfl = c
+        opt.second_order = bool(second_order)
+        self._core = _core.MovingFV(ncx, ncy, opt)
+        self.cells = (ncx, ncy)
+        self.steps = 0
+        self.t = 0.0
+        (x0, x1), (y0, y1) = _checks.domain_box(domain)
+        X, Y = np.meshgrid(np.linspace(x0, x1, ncx + 1), np.linspace(y0, y1, ncy + 1), indexing="ij")
+        self._core.set_mesh(np.ascontiguousarray(X), np.ascontiguousarray(Y))
+
+    # -- mesh and state ---------------------------------------------------------------------
+    def _nodes(self, x, y, what):
+        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+        want = (self.cells[0] + 1, self.cells[1] + 1)
+        if x.shape != want or y.shape != want:
+            raise ValueError(f"{what}: nodes must have shape {want}, got {x.shape} and {y.shape}")
+        return np.ascontiguousarray(x), np.ascontiguousarray(y)
+
+    def set_mesh(self, x, y) -> None:
+        """Put the (unchanged) state on new nodes without remapping (e.g. before the first step)."""
+        self._core.set_mesh(*self._nodes(x, y, "set_mesh"))
+
+    @property
+    def x(self) -> np.ndarray:
+        return self._core.x
+
+    @property
+    def y(self) -> np.ndarray:
+        return self._core.y
+
+    @property
+    def u(self) -> np.ndarray:
+        """Cell averages (ncx, ncy)."""
+        return self._core.u
+
+    @u.setter
+    def u(self, values) -> None:
+        v = np.asarray(values, dtype=np.float64)
+        if v.shape != self.cells:
+            raise ValueError(f"u must have shape {self.cells} (cells), got {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"u must be finite; {int((~np.isfinite(v)).sum())} values are not")
+        self._core.u = np.ascontiguousarray(v)
+
+    @property
+    def areas(self) -> np.ndarray:
+        """Cell areas carried by the geometric conservation law (equal to the geometric ones to rounding)."""
+        return self._core.areas
+
+    def mass(self) -> float:
+        """sum u |K|."""
+        return self._core.mass()
+
+    @property
+    def boundary_outflow(self) -> float:
+        """Mass that has left through the boundary so far."""
+        return self._core.boundary_outflow()
+
+    def max_dt(self) -> float:
+        """The largest step the scheme takes on the current mesh and state (cfl times the bound)."""
+        return self._core.max_dt()
+
+    def node_gradient(self):
+        """grad u at the nodes (average of the adjacent cells' least-squares gradients)."""
+        return self._core.node_gradient()
+
+    # -- time stepping ------------------------------------------------------------------------
+    def step(self, dt: float) -> dict:
+        """Advance by dt on the current mesh; MovingMeshError if dt exceeds max_dt() (state kept)."""
+        h = _checks.positive(dt, "dt")
+        try:
+            info = self._core.step(h)
+        except ValueError as e:
+            raise MovingMeshError(f"PDE step {self.steps + 1}: {e}", self.steps + 1, h, self) from None
+        self.steps += 1
+        self.t += h
+        return info
+
+    def remap(self, x, y) -> int:
+        """Move the mesh to the nodes (x, y), carrying u conservatively; returns the substeps used.
+        MovingMeshError if the new mesh has a non-positive cell (state kept)."""
+        X, Y = self._nodes(x, y, "remap")
+        try:
+            return self._core.remap(X, Y)
+        except ValueError as e:
+            raise MovingMeshError(f"remap before PDE step {self.steps + 1}: {e}", self.steps + 1, None, self) from None

@@ -1,0 +1,174 @@
+"""Moving meshes (section 5.2): PMA against the Newton solver, the conservative moving-mesh
+finite volumes (geometric conservation, mass, bounds, convergence) and the Buckley-Leverett run."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import otmesh
+from otmesh import buckley_leverett as bl
+from otmesh.conservation import ConservationLaw, cell_averages
+from otmesh.errors import MovingMeshError
+from otmesh.moving import PMA, smooth
+from conftest import SQUARE, UNIT, observed_orders
+
+RING = otmesh.densities.ring(10, 200, 0.25)
+
+
+def test_pma_with_a_fixed_density_converges_to_the_newton_mesh():
+    # same discretisation: PMA's steady state rho det(I + H_h phi) = const is the solver's mesh
+    m = otmesh.solve(RING, n=33, domain=SQUARE)
+    pma = PMA(33, SQUARE, eps=1.0, gamma=0.1)
+    steps = pma.relax(RING, dt=0.02, rtol=1e-13)  # explicit in (rho det)^(1/2): a stable step
+    diff = max(np.abs(pma.x - m.x).max(), np.abs(pma.y - m.y).max())
+    print("PMA steps to steady state", steps, "max node difference", diff)
+    assert diff < 1e-9  # the Newton mesh has max|F| <= 1e-10; PMA stops when nodes move < 1e-13
+
+
+def test_pma_periodic_and_mixed_conditions_converge_too():
+    rho = otmesh.densities.sinusoid(20, 50, 0.2)
+    m = otmesh.solve(rho, n=(33, 25), domain=SQUARE, bc=("periodic", "neumann"))
+    pma = PMA((33, 25), SQUARE, bc=("periodic", "neumann"))
+    pma.relax(rho, dt=0.02, rtol=1e-13)
+    assert max(np.abs(pma.x - m.x).max(), np.abs(pma.y - m.y).max()) < 1e-9
+    # the multigrid solve of (I - gamma Lap) gives the same steps as the exact transform
+    p2 = PMA((33, 25), SQUARE, bc=("periodic", "neumann"), solver="multigrid")
+    p1 = PMA((33, 25), SQUARE, bc=("periodic", "neumann"))
+    for _ in range(5):
+        p1.step(rho, 0.005)
+        p2.step(rho, 0.005)
+    assert np.abs(p1.x - p2.x).max() < 1e-9
+
+
+def test_pma_refuses_a_tangling_step_and_keeps_its_state():
+    pma = PMA(33, SQUARE)
+    x0 = pma.x.copy()
+    with pytest.raises(MovingMeshError, match=r"PMA step 1: .*dt = 100 would tangle the mesh") as e:
+        pma.step(RING, dt=100.0)
+    assert e.value.step == 1 and e.value.value == 100.0 and e.value.state is pma
+    assert np.array_equal(pma.x, x0) and pma.steps == 0
+    pma.step(RING, dt=1e-3)  # a small step is fine
+
+
+def test_pma_bad_density():
+    pma = PMA(17, UNIT)
+    pma.step(lambda x, y: 1 + x, 0.01)
+    with pytest.raises(MovingMeshError, match=r"PMA step 2: rho must be finite and > 0.*rho = -1.0 at node \(0, 0\)") as e:
+        pma.step(lambda x, y: np.where((x < 1e-9) & (y < 1e-9), -1.0, 1.0), 0.01)
+    assert e.value.step == 2 and e.value.value == -1.0 and pma.steps == 1
+    with pytest.raises(MovingMeshError, match=r"rho has shape \(3, 3\)"):
+        pma.step(np.ones((3, 3)), 0.01)
+    with pytest.raises(ValueError, match="dt must be > 0"):
+        pma.step(np.ones((17, 17)), -1.0)
+    with pytest.raises(ValueError, match="eps must be > 0"):
+        PMA(17, UNIT, eps=0.0)
+    assert np.allclose(smooth(np.full((9, 9), 2.5)), 2.5)  # the filter keeps constants
+
+
+def _moved_mesh(n, amp, phase=0.0):
+    """A smooth interior motion of the uniform (n+1)^2 nodes of [0, 1]^2 (boundary nodes slide)."""
+    X, Y = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1), indexing="ij")
+    dx = amp * np.sin(np.pi * X) * np.sin(2 * np.pi * Y + phase)
+    dy = amp * np.sin(2 * np.pi * X + phase) * np.sin(np.pi * Y)
+    return np.ascontiguousarray(X + dx), np.ascontiguousarray(Y + dy)
+
+
+def test_remap_keeps_constants_mass_and_bounds():
+    law = ConservationLaw(24, "linear", 0.0)
+    law.u = np.full((24, 24), 0.7)
+    for k in range(1, 6):
+        law.remap(*_moved_mesh(24, 0.03, 0.7 * k))
+    # geometric conservation law: the swept areas tile each cell's change of area exactly
+    assert np.max(np.abs(law.u - 0.7)) < 1e-14
+    geo = otmesh.analysis.cell_areas((law.x, law.y))
+    assert np.max(np.abs(law.areas - geo)) < 1e-15
+    rng = np.random.default_rng(3)
+    law.u = rng.random((24, 24))
+    m0, lo, hi = law.mass(), law.u.min(), law.u.max()
+    for k in range(6, 30):
+        subs = law.remap(*_moved_mesh(24, 0.06, 0.9 * k))
+    assert abs(law.mass() - m0) < 1e-14 * m0  # swept fluxes only move mass between neighbours
+    assert law.u.min() >= lo - 1e-14 and law.u.max() <= hi + 1e-14  # flux-corrected: no new extrema
+    assert subs >= 1
+
+
+def test_smooth_advection_converges_at_second_order_on_uniform_meshes():
+    # linear advection of a smooth bump with velocity (0.5, 0.25) to t = 0.2 (away from the walls):
+    # the limiter clips the bump's top, so L1 converges at about 2 (asserted >= 1.7)
+    bump = lambda x, y: np.exp(-((x - 0.35) ** 2 + (y - 0.4) ** 2) / 0.01)
+    errors = []
+    for n in (32, 64, 128):
+        law = ConservationLaw(n, "linear", 0.0, a=0.5, b=0.25)
+        law.u = cell_averages(bump, law.x, law.y, q=4)
+        t = 0.0
+        while t < 0.2 - 1e-14:
+            dt = min(law.max_dt(), 0.2 - t)
+            law.step(dt)
+            t += dt
+        exact = cell_averages(lambda x, y: bump(x - 0.1, y - 0.05), law.x, law.y, q=4)
+        errors.append(np.sum(np.abs(law.u - exact)) / n**2)
+    orders = observed_orders(errors)
+    print("smooth advection L1 errors", errors, "orders", orders)
+    assert np.all(orders >= 1.7), orders
+
+
+def test_step_bound_is_enforced():
+    law = ConservationLaw(16, "buckley_leverett", bl.MU)
+    law.u = cell_averages(bl.initial_condition, law.x, law.y)
+    u0, d = law.u.copy(), law.max_dt()
+    with pytest.raises(MovingMeshError, match=r"PDE step 1: .*exceeds the step bound max_dt") as e:
+        law.step(10 * d)
+    assert e.value.value == 10 * d and np.array_equal(law.u, u0)
+    with pytest.raises(ValueError, match=r"u must have shape \(16, 16\)"):
+        law.u = np.zeros((3, 3))
+    with pytest.raises(MovingMeshError, match="area"):
+        X, Y = _moved_mesh(16, 0.0)
+        X[5, 5], X[6, 5] = X[6, 5], X[5, 5]  # a tangled target mesh
+        law.remap(X, Y)
+
+
+@pytest.fixture(scope="module")
+def bl_ref():
+    return bl.run(160, 0.1, adaptive=False)
+
+
+def test_bl_uniform_runs_converge(bl_ref):
+    errs = [bl.l1_error(bl.run(n, 0.1, adaptive=False), bl_ref) for n in (20, 40, 80)]
+    orders = observed_orders(errs)
+    print("uniform BL L1 errors at t = 0.1 against 160 x 160:", errs, "orders", orders)
+    assert np.all(orders >= 0.8), orders  # first order or better with the fronts present
+
+
+def test_bl_adaptive_run_conserves_stays_in_range_and_beats_uniform(bl_ref):
+    r = bl.run(40, 0.1, adaptive=True)
+    assert abs(r.mass_error) < 1e-12  # no flux reaches the boundary before t = 0.5
+    assert abs(r.outflow) < 1e-14 * r.mass0
+    assert r.min_u >= -1e-8 and r.max_u <= 1 + 1e-8
+    assert r.min_cell_area > 0  # every remap checks the new mesh; this is the smallest cell seen
+    e_adapt = bl.l1_error(r, bl_ref)
+    e_unif = bl.l1_error(bl.run(40, 0.1, adaptive=False), bl_ref)
+    print("t = 0.1, 40 x 40: adaptive L1", e_adapt, "uniform L1", e_unif)
+    assert e_adapt < e_unif
+
+
+def test_bl_bad_input():
+    with pytest.raises(ValueError, match=r"u must have shape \(10, 10\)"):
+        bl.run(10, 0.01, u0=np.zeros((3, 3)))
+    with pytest.raises(MovingMeshError, match=r"rho must be finite and > 0") as e:
+        bl.run(10, 0.05, monitor=lambda ux, uy: np.where(ux > 1e9, 1.0, -1.0))
+    assert isinstance(e.value.state, bl.BLResult) and e.value.state.t == 0.0  # last good state
+    with pytest.raises(ValueError, match="n must be an integer >= 4"):
+        bl.run(2, 0.1)
+
+
+def test_cli_bl(tmp_path):
+    out = tmp_path / "bl.npz"
+    r = subprocess.run([sys.executable, "-m", "otmesh", "bl", "--n", "16", "--t-end", "0.02", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    f = np.load(out)
+    assert f["x"].shape == (17, 17) and f["u"].shape == (16, 16) and float(f["t"]) == pytest.approx(0.02)
+    r = subprocess.run([sys.executable, "-m", "otmesh", "bl", "--out", "x.txt"], capture_output=True, text=True)
+    assert r.returncode == 2 and ".npz" in r.stderr
