@@ -9,6 +9,9 @@
 namespace otmesh {
 namespace {
 
+/// sqrt(x^2 + y^2): the mesh's lengths are far from overflow, and std::hypot is slow.
+inline double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
+
 /// Signed area of the quadrilateral (p0, p1, p2, p3) (counter-clockwise positive).
 inline double quad_area(double x0, double y0, double x1, double y1, double x2, double y2, double x3,
                         double y3) {
@@ -66,6 +69,7 @@ void MovingFV::set_mesh(const double* X, const double* Y) {
         }
     X_.assign(X, X + X_.size());
     Y_.assign(Y, Y + Y_.size());
+    cached_dt_ = -1.0;
     area_ = std::move(area);
     cx_ = std::move(cx);
     cy_ = std::move(cy);
@@ -75,6 +79,7 @@ void MovingFV::set_state(const double* u) {
     for (std::size_t k = 0; k < u_.size(); ++k)
         if (!std::isfinite(u[k])) throw std::invalid_argument("MovingFV: the state must be finite");
     u_.assign(u, u + u_.size());
+    cached_dt_ = -1.0;
 }
 
 double MovingFV::mass() const {
@@ -205,46 +210,37 @@ void MovingFV::ensure_table() const {
 }
 
 double MovingFV::max_dt() const {
+    // The first-order update is u_K + dt/|K| sum_faces c_e (u_N - u_K) with 0 <= c_e <= lambda_e |e|
+    // (the boundary terms cancel: the wall flux uses u_K itself), so it is monotone when
+    // dt sum lambda_e |e| <= |K|. lambda_e bounds |F'(u) . n| over the range of the 3 x 3
+    // neighbourhoods of both cells: both SSP stages' inputs stay in that range (they are
+    // flux-corrected to their neighbourhood's bounds), so the bound holds for the whole step.
+    if (cached_dt_ > 0.0) return cached_dt_;
     ensure_table();
-    double lo = u_[0], hi = u_[0];
-    for (double v : u_) lo = std::min(lo, v), hi = std::max(hi, v);
-    // every face's Rusanov speed is at most |n_x| max|f'| + |n_y| max|g'| <= hypot of the two
-    const double lam = std::hypot(flux_.max_speed(lo, hi, 1.0, 0.0), flux_.max_speed(lo, hi, 0.0, 1.0));
-    double dt = std::numeric_limits<double>::infinity();
+    std::vector<double> lo, hi;
+    bounds(u_, lo, hi);
     std::vector<double> s(u_.size(), 0.0);
-    auto add = [&](std::size_t k, double len, double d) {
-        (void)d;  // diffusion is implicit: it does not bound the step
-        s[k] += lam * len;
-    };
-    for (int i = 0; i <= ncx_; ++i)
+    for (int i = 1; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
-            const std::size_t a = node(i, j), b = node(i, j + 1);
-            const double len = std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]);
-            if (i > 0 && i < ncx_) {
-                const std::size_t L = cell(i - 1, j), R = cell(i, j);
-                const double d = std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
-                add(L, len, d);
-                add(R, len, d);
-            } else {
-                add(i == 0 ? cell(0, j) : cell(ncx_ - 1, j), len, 0.0);
-            }
+            const std::size_t a = node(i, j), b = node(i, j + 1), L = cell(i - 1, j), R = cell(i, j);
+            const double nx = Y_[b] - Y_[a], ny = -(X_[b] - X_[a]), len = norm2(nx, ny);
+            const double lam = flux_.max_speed(std::min(lo[L], lo[R]), std::max(hi[L], hi[R]), nx / len, ny / len);
+            s[L] += lam * len;
+            s[R] += lam * len;
         }
     for (int i = 0; i < ncx_; ++i)
-        for (int j = 0; j <= ncy_; ++j) {
-            const std::size_t a = node(i, j), b = node(i + 1, j);
-            const double len = std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]);
-            if (j > 0 && j < ncy_) {
-                const std::size_t L = cell(i, j - 1), R = cell(i, j);
-                const double d = std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
-                add(L, len, d);
-                add(R, len, d);
-            } else {
-                add(j == 0 ? cell(i, 0) : cell(i, ncy_ - 1), len, 0.0);
-            }
+        for (int j = 1; j < ncy_; ++j) {
+            const std::size_t a = node(i, j), b = node(i + 1, j), L = cell(i, j - 1), R = cell(i, j);
+            const double nx = -(Y_[b] - Y_[a]), ny = X_[b] - X_[a], len = norm2(nx, ny);
+            const double lam = flux_.max_speed(std::min(lo[L], lo[R]), std::max(hi[L], hi[R]), nx / len, ny / len);
+            s[L] += lam * len;
+            s[R] += lam * len;
         }
+    double dt = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < s.size(); ++k)
         if (s[k] > 0) dt = std::min(dt, area_[k] / s[k]);
-    return opt_.cfl * dt;
+    cached_dt_ = opt_.cfl * dt;
+    return cached_dt_;
 }
 
 double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vector<double>& out) const {
@@ -261,13 +257,13 @@ double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vecto
     // one face: nodes a -> b, normal nA (length |e|) from L to R; returns (low, high) masses L -> R
     auto face = [&](std::size_t L, std::size_t R, std::size_t a, std::size_t b, double nAx, double nAy,
                     double& low, double& high) {
-        const double len = std::hypot(nAx, nAy), nx = nAx / len, ny = nAy / len;
+        const double len = norm2(nAx, nAy), nx = nAx / len, ny = nAy / len;
         const double uL = u[L], uR = u[R];
         double fL, gL, fR, gR;
         F.eval(uL, fL, gL);
         F.eval(uR, fR, gR);
         const double lam = F.max_speed(uL, uR, nx, ny);
-        const double dx = cx_[R] - cx_[L], dy = cy_[R] - cy_[L], d = std::hypot(dx, dy);
+        const double dx = cx_[R] - cx_[L], dy = cy_[R] - cy_[L], d = norm2(dx, dy);
         low = dt * len * (0.5 * ((fL + fR) * nx + (gL + gR) * ny) - 0.5 * lam * (uR - uL));
         // the two-point part of diffusion, mu |e| (uR - uL) / d, is implicit (diffuse()); only
         // the non-orthogonal correction of the consistent face gradient is explicit, below
@@ -368,6 +364,7 @@ FVStepInfo MovingFV::step(double dt) {
     const double b2 = euler_stage(u1, dt, u2);
     for (std::size_t k = 0; k < u_.size(); ++k) u_[k] = 0.5 * (u_[k] + u2[k]);
     if (opt_.mu > 0) diffuse(dt);
+    cached_dt_ = -1.0;
     info.dt = dt;
     info.boundary_mass = 0.5 * (b1 + b2);
     outflow_ += info.boundary_mass;
@@ -488,6 +485,7 @@ int MovingFV::remap(const double* Xn, const double* Yn) {
     }
     X_.assign(Xn, Xn + nn);
     Y_.assign(Yn, Yn + nn);
+    cached_dt_ = -1.0;
     std::vector<double> a_geo;
     geometry(X_.data(), Y_.data(), a_geo, cx_, cy_);
     return substeps;
@@ -504,14 +502,14 @@ void MovingFV::diffuse(double dt) {
     for (int i = 1; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
             const std::size_t a = node(i, j), b = node(i, j + 1), L = cell(i - 1, j), R = cell(i, j);
-            Tx[std::size_t(i) * ncy_ + j] = opt_.mu * std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]) /
-                                             std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+            Tx[std::size_t(i) * ncy_ + j] = opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) /
+                                             norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
         }
     for (int i = 0; i < ncx_; ++i)
         for (int j = 1; j < ncy_; ++j) {
             const std::size_t a = node(i, j), b = node(i + 1, j), L = cell(i, j - 1), R = cell(i, j);
-            Ty[std::size_t(i) * (ncy_ + 1) + j] = opt_.mu * std::hypot(X_[b] - X_[a], Y_[b] - Y_[a]) /
-                                                   std::hypot(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+            Ty[std::size_t(i) * (ncy_ + 1) + j] = opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) /
+                                                   norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
         }
     // y = L v (the two-point Laplacian's flux divergence, sum T (v_K - v_N))
     auto lap = [&](const std::vector<double>& v, std::vector<double>& y) {
@@ -566,7 +564,7 @@ void MovingFV::diffuse(double dt) {
     for (int it = 0; it < 500; ++it) {
         double rmax = 0.0;
         for (double v : r) rmax = std::max(rmax, std::fabs(v));
-        if (rmax <= 1e-12 * bnorm) break;  // bounds hold to ~1e-12; mass exactly (flux form)
+        if (rmax <= 1e-11 * bnorm) break;  // bounds hold to ~1e-11; mass exactly (flux form)
         A(p, q);
         double pq = 0.0;
         for (std::size_t k = 0; k < nc; ++k) pq += p[k] * q[k];

@@ -43,16 +43,9 @@ void ScalarFlux::derivative(double u, double& fp, double& gp) const {
     }
 }
 
-double ScalarFlux::max_speed(double lo, double hi, double nx, double ny) const {
+double ScalarFlux::max_speed_sampled(double lo, double hi, double nx, double ny) const {
     if (lo > hi) std::swap(lo, hi);
     if (kind == FluxKind::Linear) return std::fabs(a * nx + b * ny);
-    if (!t_f.empty() && lo >= t_lo && hi <= t_hi) {
-        const int n = int(t_f.size());
-        const int i0 = std::min(n - 1, int((lo - t_lo) / t_h)), i1 = std::min(n - 1, int((hi - t_lo) / t_h));
-        double mf = 0.0, mg = 0.0;
-        for (int i = i0; i <= i1; ++i) mf = std::max(mf, t_f[i]), mg = std::max(mg, t_g[i]);
-        return std::fabs(nx) * mf + std::fabs(ny) * mg;
-    }
     double s = 0.0;
     for (int i = 0; i <= 16; ++i) {
         const double u = lo + (hi - lo) * i / 16.0;

@@ -167,9 +167,12 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
         snapshot()
         snaps.pop(0)
     t = 0.0
+    predicted = np.inf  # the step bound on the mesh after the last move: meshes compress gradually
     while t < T * (1 - 1e-13):
         target = min(T, snaps[0]) if snaps else T
-        dt = min(fv.max_dt(), target - t)
+        # the bound after the last move predicts this one (meshes compress gradually); the PDE
+        # substeps below take care of any shortfall
+        dt = min(fv.max_dt() if predicted == np.inf else 0.97 * predicted, target - t)
         if pma is not None:
             a = time.perf_counter()
             ux, uy = fv.node_gradient()
@@ -194,6 +197,7 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
             timings["pma"] += c - b
             fv.remap(pma.x, pma.y)
             timings["remap"] += time.perf_counter() - c
+            predicted = fv.max_dt()
         a = time.perf_counter()
         rem = dt
         while rem > 1e-15 * T:

@@ -85,6 +85,7 @@ private:
     void ensure_table() const;
     std::vector<double> X_, Y_, u_, area_, cx_, cy_;
     double outflow_ = 0.0;
+    mutable double cached_dt_ = -1.0;  ///< max_dt() until the mesh or state changes
 
     std::size_t node(int i, int j) const { return std::size_t(i) * (ncy_ + 1) + j; }
     std::size_t cell(int i, int j) const { return std::size_t(i) * ncy_ + j; }
