@@ -28,6 +28,7 @@ def main(argv=None):
     p.add_argument("--uniform", type=int, nargs="*", default=[80, 160, 320])
     p.add_argument("--adaptive", type=int, nargs="*", default=[80])
     p.add_argument("--t-end", type=float, default=0.4)
+    p.add_argument("--alpha", type=float, nargs="*", default=[0.1], help="extra adaptive runs with the monitor sqrt(1 + alpha |grad u|^2)")
     a = p.parse_args(argv)
     print(f"# otmesh {otmesh.__version__}: Buckley-Leverett (section 5.2), t = {a.t_end}, mu = {bl.MU}")
     t0 = time.perf_counter()
@@ -45,6 +46,9 @@ def main(argv=None):
     for n in a.adaptive:
         r = bl.run(n, a.t_end, adaptive=True)
         rows.append((f"adaptive {n}", r, bl.l1_error(r, ref), ""))
+        for al in a.alpha:
+            r = bl.run(n, a.t_end, adaptive=True, alpha=al)
+            rows.append((f"adapt. {n} a={al:g}", r, bl.l1_error(r, ref), ""))
     for name, r, e, order in rows:
         print(f"{name:>16} {e:10.3e} {order:>6} {r.seconds:8.2f} {r.pde_steps:6d} {r.mass_error:9.1e} {r.min_u:10.1e} {r.max_u - 1:10.1e}")
     for name, r, e, order in rows:

@@ -8,7 +8,8 @@ import pytest
 from otmesh.figures import CAPTIONS, FIGURES, make_figures
 
 LABELS = ["fig1:map", "R1", "shocke1", "shocke3", "meshapprox_0", "meshapprox_025", "meshapprox3_025",
-          "ringmesh3PMA", "blowupPMA", "mesh6", "metrics_example6b", "sinemesh", "qs_sin"]
+          "ringmesh3PMA", "blowupPMA", "mesh6", "metrics_example6b", "sinemesh", "qs_sin",
+          "blmesh", "blmesh2", "BL_lin_zoom"]
 
 
 def test_every_label_of_the_issue_has_a_figure_and_caption():
@@ -28,6 +29,10 @@ def test_make_figures_writes_pngs_and_index(tmp_path):
     assert done["shocke1"]["numbers"]["Q_s on the shock"] == pytest.approx(8.5294, abs=1e-4)
     assert done["meshapprox_0"]["numbers"]["(50,100)"]["theta"] == pytest.approx(3.0, rel=1e-12)
     assert done["metrics_example6b"]["numbers"]["theta"] == pytest.approx(1.4, rel=1e-4)
+    # the Buckley-Leverett run behind blmesh: conservative and within [0, 1]
+    assert abs(done["blmesh"]["numbers"]["mass error"]) < 1e-12
+    # along the straight flank of the front the linear prediction holds (the paper's observation)
+    assert done["BL_lin_zoom"]["numbers"]["low curvature vs J~"]["median_angle_deg"] < 3.0
 
 
 def test_cli_figures_only_and_errors(tmp_path):

@@ -95,7 +95,7 @@ def _initial_mesh(n: int):
 
 
 def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = MU, eps: float = 1.0,
-        gamma: float = 0.1, smoothing: int = 4, cfl: float = 0.9, u0=None,
+        gamma: float = 0.1, smoothing: int = 4, cfl: float = 0.9, alpha: float = 1.0, u0=None,
         monitor: Optional[Callable] = None, snapshot_times=(), progress: Optional[Callable] = None,
         max_pma_substeps: int = 64) -> BLResult:
     """Run the Buckley-Leverett problem of section 5.2 to ``t_end``.
@@ -113,6 +113,9 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
     eps, gamma, smoothing : PMA parameters (see :class:`otmesh.moving.PMA`).
     cfl : float
         Fraction of the scheme's monotone step bound.
+    alpha : float
+        The monitor is sqrt(1 + alpha |grad u|^2); the paper's alpha = 1 puts about a third of the
+        cells into the front (smaller alpha: fewer, and larger time steps).
     u0 : callable or array (n, n), optional
         Initial data: a function of (x, y) averaged over the cells, or cell averages on the initial
         mesh. Default: the disc of section 5.2.
@@ -148,12 +151,17 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
         fv.u = cell_averages(initial_condition if u0 is None else u0, fv.x, fv.y)
     else:
         fv.u = u0  # validated: shape (n, n), finite
-    mon = monitor or arc_length_monitor
+    al = _checks.positive(alpha, "alpha")
+    mon = monitor or (lambda ux, uy: arc_length_monitor(ux, uy, al))
     res = BLResult(fv.x, fv.y, fv.u, 0.0, adaptive, n, mass0=fv.mass(), min_u=float(fv.u.min()),
                    max_u=float(fv.u.max()), min_cell_area=float(fv.areas.min()))
 
     def snapshot():
-        res.snapshots.append({"t": fv.t, "x": fv.x.copy(), "y": fv.y.copy(), "u": fv.u.copy()})
+        snap = {"t": fv.t, "x": fv.x.copy(), "y": fv.y.copy(), "u": fv.u.copy()}
+        if pma is not None:  # the mesh as a MeshResult (J, analysis, plotting) with its monitor
+            ux, uy = fv.node_gradient()
+            snap["mesh"] = pma.as_result(mon(ux, uy))
+        res.snapshots.append(snap)
 
     def finish():
         res.x, res.y, res.u, res.t = fv.x, fv.y, fv.u, fv.t

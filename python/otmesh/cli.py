@@ -223,6 +223,7 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--eps", type=float, default=1.0, help="PMA relaxation time scale (default 1)")
     bp.add_argument("--gamma", type=float, default=0.1, help="PMA smoothing of the mesh velocity (default 0.1)")
     bp.add_argument("--smoothing", type=int, default=4, help="passes of the monitor filter (default 4)")
+    bp.add_argument("--alpha", type=float, default=1.0, help="monitor sqrt(1 + alpha |grad u|^2); 1 is the paper's (default)")
     bp.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
     fp = sub.add_parser(
         "figures",
@@ -256,7 +257,7 @@ def _bl(a) -> int:
         sys.stderr.write(f"\r[{'#' * done}{'-' * (24 - done)}] t = {t:.4f} / {T:g}, step {steps:6d}, {eta}")
 
     snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
-    r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing,
+    r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing, alpha=a.alpha,
                snapshot_times=snaps, progress=progress if show else None)
     if show:
         sys.stderr.write("\n")

@@ -58,6 +58,13 @@ CAPTIONS = {
     "qs_sin": "The value of Q^_s for the numerically computed mesh with density function (sin) and "
     "Neumann boundary conditions in the y-direction and periodic in the x-direction when alpha1 = 20, "
     "alpha2 = 100, theta = 1.4, and a = 0.25 (left), alpha1 = 50, alpha2 = 50, theta = 3 (right).",
+    "blmesh": "The numerically computed mesh (80x80) with Neumann boundary conditions for the Buckley "
+    "Leverett problem at t = 0.4 (left), the solution (right).",
+    "blmesh2": "The density function rho at t = 0.44 for the Buckley Leverett problem (left), and "
+    "circumscribed ellipses of the Jacobian for the corresponding mesh (right).",
+    "BL_lin_zoom": "A comparison of the eigenvalues of the Jacobian (red) with those corresponding to the "
+    "linear solution (black) in a region of low curvature (left), and those corresponding to the radially "
+    "symmetric solution in a region of high curvature (right).",
 }
 
 
@@ -238,6 +245,84 @@ def fig_qs_sin(cache):
     return fig, nums
 
 
+def fig_blmesh(cache):
+    r = cache.bl()
+    s = [q for q in r.snapshots if abs(q["t"] - 0.4) < 1e-9][0]
+    fig, (a0, a1) = _fig()
+    plotting.plot_mesh((s["x"], s["y"]), ax=a0, linewidth=0.3)
+    pc = a1.pcolormesh(s["x"], s["y"], s["u"], shading="flat", vmin=0, vmax=1)
+    fig.colorbar(pc, ax=a1, label="u")
+    a1.set_aspect("equal")
+    areas = analysis.cell_areas((s["x"], s["y"]))
+    return fig, {"t": s["t"], "cells": int(areas.size), "min cell area": float(areas.min()),
+                 "max/min cell area": float(areas.max() / areas.min()), "run seconds (to t = 0.44)": r.seconds,
+                 "mass error": r.mass_error, "u range": f"[{r.min_u:.3g}, {r.max_u:.15g}]"}
+
+
+def _bl_feature(m):
+    """The t = 0.44 front: its strong curved arc (rho >= max/2), a circle fitted to it by least
+    squares (centre, radius), and the nearly straight right flank (x > 0.8, 0.3 < y < 0.65)."""
+    rho = m.density(m.x, m.y)
+    arc = rho >= 0.5 * rho.max()
+    X, Y = m.x[arc], m.y[arc]
+    A = np.column_stack([2 * X, 2 * Y, np.ones_like(X)])  # Kasa fit: x^2 + y^2 = 2 a x + 2 b y + c
+    (cx, cy, c), *_ = np.linalg.lstsq(A, X**2 + Y**2, rcond=None)
+    radius = float(np.sqrt(c + cx**2 + cy**2))
+    d = np.hypot(m.x - cx, m.y - cy)
+    core = rho >= 1 + 0.1 * (rho.max() - 1)
+    curved = core & (np.abs(d - radius) < 0.05) & (m.y > cy)
+    straight = core & (m.x > 0.8) & (m.y > 0.3) & (m.y < 0.65)
+    # rho^ = 1 + alpha1 sech^2(alpha2 (R^2 - a^2)): alpha1 from the peak, alpha2 from the
+    # half-maximum width Delta R = 2 * 0.8814 / (2 alpha2 a) across the arc
+    a1 = float(rho[curved].max() - 1)
+    half = curved & (rho - 1 >= 0.5 * a1)
+    width = float(np.percentile(d[half], 95) - np.percentile(d[half], 5)) if half.sum() > 3 else 0.01
+    a2 = 0.8814 / (radius * max(width, 1e-4))
+    return {"centre": (float(cx), float(cy)), "radius": radius, "alpha": (a1, a2), "curved": curved, "straight": straight}
+
+
+def fig_blmesh2(cache):
+    s = [q for q in cache.bl().snapshots if abs(q["t"] - 0.44) < 1e-9][0]
+    m = s["mesh"]
+    fig, (a0, a1) = _fig()
+    plotting.plot_field(m, "rho", ax=a0)
+    plotting.plot_mesh(m, ax=a1, color="0.8", linewidth=0.3)
+    plotting.plot_ellipses(m, ax=a1, every=2, scale=1.0, linewidth=0.5)
+    q = analysis.skewness(m)
+    return fig, {"t": s["t"], "rho max": float(m.density(m.x, m.y).max()), "theta": m.theta, "Q_s max": float(np.nanmax(q))}
+
+
+def fig_BL_lin_zoom(cache):
+    from . import prediction
+
+    s = [q for q in cache.bl().snapshots if abs(q["t"] - 0.44) < 1e-9][0]
+    m = s["mesh"]
+    # the front's level set: u = 1/2 at the nodes (the average of the adjacent cells)
+    u = s["u"]
+    un = np.pad(u, 1, mode="edge")
+    un = 0.25 * (un[:-1, :-1] + un[1:, :-1] + un[:-1, 1:] + un[1:, 1:])
+    f = _bl_feature(m)
+    lin = prediction.predict_linear(m, un - 0.5)
+    rad = prediction.predict_curved(m, f["centre"], f["radius"], alpha=f["alpha"])
+    c_lin = prediction.compare(m, lin, f["straight"])
+    c_rad = prediction.compare(m, rad, f["curved"])
+    c_rad_lin = prediction.compare(m, lin, f["curved"])
+    fig, (a0, a1) = _fig()
+    for ax, c in ((a0, c_lin), (a1, c_rad)):
+        plotting.plot_mesh(m, ax=ax, color="0.85", linewidth=0.3)
+        if c.angle.size:
+            plotting.plot_eigen_comparison(c, ax=ax, scale=1.0)
+            (i, j) = c.index
+            ax.set_xlim(m.x[i, j].min() - 0.03, m.x[i, j].max() + 0.03)
+            ax.set_ylim(m.y[i, j].min() - 0.03, m.y[i, j].max() + 0.03)
+    a0.set_title("J (red) vs linear J~ (black)")
+    a1.set_title(f"J (red) vs radial J^ (black), a = {f['radius']:.3f}")
+    return fig, {"fitted ring (centre, radius, alpha1, alpha2)": f"({f['centre'][0]:.3f}, {f['centre'][1]:.3f}), "
+                 f"{f['radius']:.3f}, {f['alpha'][0]:.1f}, {f['alpha'][1]:.0f} (the paper's: (0.62, 0.72), 0.2, 70, 500)",
+                 "low curvature vs J~": c_lin.summary(), "high curvature vs J^": c_rad.summary(),
+                 "high curvature vs J~": c_rad_lin.summary()}
+
+
 FIGURES: dict[str, Callable] = {
     "fig1:map": fig_map,
     "R1": fig_R1,
@@ -252,6 +337,9 @@ FIGURES: dict[str, Callable] = {
     "metrics_example6b": fig_metrics_example6b,
     "sinemesh": fig_sinemesh,
     "qs_sin": fig_qs_sin,
+    "blmesh": fig_blmesh,
+    "blmesh2": fig_blmesh2,
+    "BL_lin_zoom": fig_BL_lin_zoom,
 }
 
 
@@ -277,6 +365,11 @@ class _Cache:
 
     def shocks2(self):
         return self._get("s2", lambda: exact.linear_features(exact.periodic_shock(50.0), exact.periodic_shock(10.0, 25.0), direction=(1, 1)))
+
+    def bl(self):
+        from . import buckley_leverett
+
+        return self._get("bl", lambda: buckley_leverett.run(80, 0.44, True, snapshot_times=(0.4, 0.44)))
 
     def sinusoid(self, a1, a2):
         return self._get(("sin", a1, a2), lambda: sinusoid_example(a1, a2, n=60))

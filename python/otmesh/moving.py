@@ -35,6 +35,12 @@ from .solver import _make_grid
 __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
 
+def otmesh_cell_areas(x, y):
+    from .analysis import cell_areas
+
+    return cell_areas((x, y))
+
+
 @dataclass(frozen=True)
 class PMAStep:
     """What one PMA step did: min det(I + H phi), min cell area and max (rho det)^(1/2)."""
@@ -123,6 +129,10 @@ class PMA:
     def y(self) -> np.ndarray:
         return self._xy()[1]
 
+    def _rho_values(self, rho) -> np.ndarray:
+        v = self._rho(rho)
+        return v
+
     def _rho(self, rho) -> np.ndarray:
         if callable(rho):
             vals = rho(self.x, self.y)
@@ -168,6 +178,51 @@ class PMA:
         self.t += h
         self._nodes = None
         return PMAStep(self.steps, h, info["min_det"], info["min_area"], info["max_rhs"])
+
+    def as_result(self, rho=None):
+        """The current mesh as a :class:`~otmesh.MeshResult`, so that :mod:`otmesh.analysis`,
+        :mod:`otmesh.prediction` and :mod:`otmesh.plotting` work on it.
+
+        ``rho`` (values at the nodes, or a callable) is the density the mesh was adapted to; the
+        result's ``density`` returns those values at the mesh nodes (and only there), and its
+        theta is the trapezoid rule of rho det J over the computational grid.
+        """
+        from .densities import Density
+        from .solver import MeshResult
+
+        v = np.ones(self.shape) if rho is None else self._rho_values(rho)
+        full = self._phi_full()
+        geo = _core.map_geometry(self._grid, full)
+        j11, j12, j22 = geo["j11"], geo["j12"], geo["j22"]
+        det = j11 * j22 - j12 * j12
+        (x0, x1), (y0, y1) = self.domain
+        wx = np.full(self.shape[0], 1.0)
+        wy = np.full(self.shape[1], 1.0)
+        wx[[0, -1]] = wy[[0, -1]] = 0.5
+        theta = float(np.sum(wx[:, None] * wy[None, :] * v * det) / np.sum(wx[:, None] * wy[None, :]))
+        X, Y = geo["x"], geo["y"]
+
+        class _Nodal(Density):
+            def __init__(self):
+                self.description = "the PMA monitor at the mesh nodes"
+
+            def __call__(self, x, y):
+                if np.shape(x) == X.shape and np.allclose(x, X) and np.allclose(y, Y):
+                    return v
+                raise ValueError("this density is known only at the mesh nodes")
+
+        areas = otmesh_cell_areas(X, Y)
+        return MeshResult(x=X, y=Y, xi=np.linspace(x0, x1, self.shape[0]), eta=np.linspace(y0, y1, self.shape[1]),
+                          phi=full, theta_h=theta, residual=float("nan"), iterations=self.steps,
+                          history=np.zeros(0), converged=True, status="pma", message=f"PMA mesh after {self.steps} steps",
+                          min_cell_area=float(areas.min()), krylov_iterations=0, levels=[], seconds=0.0,
+                          domain=self.domain, bc=self.bc, density=_Nodal(), _j=(j11, j12, j22), _grid=self._grid,
+                          _cache={"theta": theta})
+
+    def _phi_full(self) -> np.ndarray:
+        mx, my = self._grid.x.m, self._grid.y.m
+        u = np.asarray(self._core.phi).reshape(mx, my)
+        return np.ascontiguousarray(np.pad(u, ((0, self.shape[0] - mx), (0, self.shape[1] - my)), mode="wrap"))
 
     def relax(self, rho, dt: float, rtol: float = 1e-10, max_steps: int = 10000) -> int:
         """Step with a fixed density until the mesh stops moving (max node change <= rtol times
