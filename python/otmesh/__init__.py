@@ -23,14 +23,16 @@ import os as _os
 _os.environ.setdefault("GOMP_SPINCOUNT", "20000")
 
 from . import densities  # noqa: E402
+from . import analysis, conservation, exact, io, moving, plotting, prediction  # noqa: E402
 from .analysis import jacobian, skewness
-from .errors import ConvergenceError
+from .errors import ConvergenceError, MovingMeshError
 from .solver import MeshResult, solve
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ConvergenceError",
+    "MovingMeshError",
     "MeshResult",
     "densities",
     "jacobian",

@@ -142,6 +142,13 @@ class ConservationLaw:
         """grad u at the nodes (average of the adjacent cells' least-squares gradients)."""
         return self._core.node_gradient()
 
+    def monitor(self, alpha: float = 1.0) -> np.ndarray:
+        """The arc-length monitor sqrt(1 + alpha |grad u|^2) of the current u at the nodes: a
+        ready-made density for :meth:`otmesh.moving.PMA.step`."""
+        from .moving import arc_length_monitor
+
+        return arc_length_monitor(*self.node_gradient(), alpha)
+
     # -- time stepping ------------------------------------------------------------------------
     def step(self, dt: float) -> dict:
         """Advance by dt on the current mesh; MovingMeshError if dt exceeds max_dt() (state kept)."""

@@ -16,7 +16,7 @@ Example: a mesh following a moving ring
 >>> pma = otmesh.moving.PMA(n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
 >>> for k in range(20):
 ...     c = 0.01 * k
-...     info = pma.step(lambda x, y: 1 + 10 / np.cosh(200 * ((x - c)**2 + y**2 - 0.0625))**2, dt=0.05)
+...     info = pma.step(lambda x, y: 1 + 10 / np.cosh(200 * ((x - c)**2 + y**2 - 0.0625))**2, dt=0.01)
 >>> pma.x.shape
 (33, 33)
 """

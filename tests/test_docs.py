@@ -1,0 +1,17 @@
+"""The Examples sections of the docstrings run as written."""
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["otmesh", "otmesh.densities", "otmesh.analysis", "otmesh.moving", "otmesh.exact",
+           "otmesh.exact.linear", "otmesh.exact.radial", "otmesh.exact.profiles"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    mod = importlib.import_module(name)
+    result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0, f"no examples found in {name}"
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
