@@ -13,7 +13,6 @@ import argparse
 import statistics
 import time
 
-import numpy as np
 
 import otmesh
 from otmesh import analysis as A

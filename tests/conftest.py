@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
 
-import otmesh
 
 
 def assert_untangled(m):

@@ -2,7 +2,6 @@
 solutions of sections 3 and 4, cell measures, and tangled input."""
 
 import dataclasses
-import warnings
 
 import numpy as np
 import pytest

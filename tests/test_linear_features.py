@@ -8,7 +8,7 @@ import pytest
 
 import otmesh
 from otmesh import exact
-from conftest import UNIT, assert_untangled, observed_orders
+from conftest import UNIT, assert_untangled
 
 SQ2 = math.sqrt(2.0)
 

@@ -31,6 +31,13 @@ from .solver import MeshResult, solve
 __version__ = "0.1.0"
 
 __all__ = [
+    "analysis",
+    "conservation",
+    "exact",
+    "io",
+    "moving",
+    "plotting",
+    "prediction",
     "ConvergenceError",
     "MovingMeshError",
     "MeshResult",

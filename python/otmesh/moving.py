@@ -24,7 +24,6 @@ Example: a mesh following a moving ring
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
