@@ -13,7 +13,6 @@ import argparse
 import statistics
 import time
 
-
 import otmesh
 from otmesh import analysis as A
 from otmesh import prediction as P

@@ -16,7 +16,6 @@ import math
 import resource
 import time
 
-
 import otmesh
 from otmesh import buckley_leverett as bl
 
