@@ -529,9 +529,9 @@ void MovingFV::diffuse(double dt) {
                 y[R] -= f;
             }
     };
-    std::vector<double> diag(nc), ones(nc, 1.0), tmp(nc);
+    std::vector<double> diag(nc), tmp(nc);
     {
-        // diagonal of L: sum of T over the faces of K (L applied to unit vectors, all at once)
+        // diagonal of L: sum of T over the faces of K
         std::fill(diag.begin(), diag.end(), 0.0);
         for (int i = 1; i < ncx_; ++i)
             for (int j = 0; j < ncy_; ++j) {
@@ -582,7 +582,6 @@ void MovingFV::diffuse(double dt) {
     }
     lap(x, tmp);  // fluxes from the implicit solution, applied conservatively
     for (std::size_t k = 0; k < nc; ++k) u_[k] -= dt * tmp[k] / area_[k];
-    (void)ones;
 }
 
 void MovingFV::node_gradient(double* ux, double* uy) const {

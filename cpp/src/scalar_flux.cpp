@@ -72,18 +72,6 @@ void ScalarFlux::tabulate(double lo, double hi, int bins) {
         }
 }
 
-double ScalarFlux::max_speed(double lo, double hi) const {
-    if (lo > hi) std::swap(lo, hi);
-    double s = 0.0;
-    for (int i = 0; i <= 200; ++i) {
-        const double u = lo + (hi - lo) * i / 200.0;
-        double fp, gp;
-        derivative(u, fp, gp);
-        s = std::max(s, std::hypot(fp, gp));
-    }
-    return 1.05 * s;
-}
-
 FluxKind flux_kind_from_string(const std::string& name) {
     if (name == "buckley_leverett") return FluxKind::BuckleyLeverett;
     if (name == "burgers") return FluxKind::Burgers;

@@ -43,8 +43,6 @@ struct ScalarFlux {
     /// Tabulate max |f'|, max |g'| on `bins` bins of [lo, hi] (each bin's max sampled at 9 points,
     /// plus 5%); values outside fall back to sampling. Called by the solver for the data's range.
     void tabulate(double lo, double hi, int bins = 64);
-    /// max |(f'(u), g'(u))| over u in [lo, hi].
-    double max_speed(double lo, double hi) const;
 };
 
 FluxKind flux_kind_from_string(const std::string& name);
