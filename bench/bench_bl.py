@@ -27,6 +27,7 @@ def main(argv=None):
     p.add_argument("--adaptive", type=int, nargs="*", default=[80])
     p.add_argument("--t-end", type=float, default=0.4)
     p.add_argument("--alpha", type=float, nargs="*", default=[0.1], help="extra adaptive runs with the monitor sqrt(1 + alpha |grad u|^2)")
+    p.add_argument("--smoothing", type=int, nargs="*", default=[4, 16], help="extra adaptive runs with these monitor filter passes")
     a = p.parse_args(argv)
     print(f"# otmesh {otmesh.__version__}: Buckley-Leverett (section 5.2), t = {a.t_end}, mu = {bl.MU}")
     t0 = time.perf_counter()
@@ -44,6 +45,9 @@ def main(argv=None):
     for n in a.adaptive:
         r = bl.run(n, a.t_end, adaptive=True)
         rows.append((f"adaptive {n}", r, bl.l1_error(r, ref), ""))
+        for sm in a.smoothing:
+            r = bl.run(n, a.t_end, adaptive=True, smoothing=sm)
+            rows.append((f"adapt. {n} sm={sm}", r, bl.l1_error(r, ref), ""))
         for al in a.alpha:
             r = bl.run(n, a.t_end, adaptive=True, alpha=al)
             rows.append((f"adapt. {n} a={al:g}", r, bl.l1_error(r, ref), ""))

@@ -95,7 +95,7 @@ def _initial_mesh(n: int):
 
 
 def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = MU, eps: float = 1.0,
-        gamma: float = 0.1, smoothing: int = 4, cfl: float = 0.9, alpha: float = 1.0, u0=None,
+        gamma: float = 0.1, smoothing: int = 8, cfl: float = 0.9, alpha: float = 1.0, u0=None,
         monitor: Optional[Callable] = None, snapshot_times=(), progress: Optional[Callable] = None,
         max_pma_substeps: int = 64) -> BLResult:
     """Run the Buckley-Leverett problem of section 5.2 to ``t_end``.
@@ -110,7 +110,9 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
         Move the mesh by PMA (True) or keep it uniform.
     mu : float
         Diffusion (1.1e-3).
-    eps, gamma, smoothing : PMA parameters (see :class:`otmesh.moving.PMA`).
+    eps, gamma, smoothing : PMA parameters (see :class:`otmesh.moving.PMA`); 8 passes of the
+        monitor filter (measured at n = 80, t = 0.4: 2, 4, 8, 16 passes give L1 errors 2.24e-3,
+        2.01e-3, 1.92e-3, 2.00e-3 in 19.9, 18.0, 15.4, 11.9 s).
     cfl : float
         Fraction of the scheme's monotone step bound.
     alpha : float

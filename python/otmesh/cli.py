@@ -222,7 +222,7 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--uniform", action="store_true", help="keep the mesh uniform (the baseline)")
     bp.add_argument("--eps", type=float, default=1.0, help="PMA relaxation time scale (default 1)")
     bp.add_argument("--gamma", type=float, default=0.1, help="PMA smoothing of the mesh velocity (default 0.1)")
-    bp.add_argument("--smoothing", type=int, default=4, help="passes of the monitor filter (default 4)")
+    bp.add_argument("--smoothing", type=int, default=8, help="passes of the monitor filter (default 8)")
     bp.add_argument("--alpha", type=float, default=1.0, help="monitor sqrt(1 + alpha |grad u|^2); 1 is the paper's (default)")
     bp.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
     fp = sub.add_parser(
