@@ -35,26 +35,16 @@ std::vector<double> unknowns_of(const Grid& g, const CArray& full) {
 }
 
 py::dict geometry(const Grid& g, const std::vector<double>& phi) {
-    const std::size_t n = g.size();
-    std::vector<double> px(n), py_(n), pxx(n), pxy(n), pyy(n);
-    grid_derivatives(g, phi.data(), px.data(), py_.data(), pxx.data(), pxy.data(), pyy.data());
-    const int mx = g.x.m(), my = g.y.m();
-    for (int i = 0; i < mx; ++i)
-        for (int j = 0; j < my; ++j) {
-            const std::size_t k = std::size_t(i) * my + j;
-            px[k] += g.x.coord(i);
-            py_[k] += g.y.coord(j);
-            pxx[k] += 1.0;
-            pyy[k] += 1.0;
-        }
-    CArray X({py::ssize_t(g.x.n), py::ssize_t(g.y.n)}), Y({py::ssize_t(g.x.n), py::ssize_t(g.y.n)});
-    full_nodes(g, px.data(), py_.data(), X.mutable_data(), Y.mutable_data());
+    const py::ssize_t nx = g.x.n, ny = g.y.n;
+    CArray X({nx, ny}), Y({nx, ny}), j11({nx, ny}), j12({nx, ny}), j22({nx, ny});
+    map_geometry(g, phi.data(), X.mutable_data(), Y.mutable_data(), j11.mutable_data(), j12.mutable_data(),
+                 j22.mutable_data());
     py::dict d;
     d["x"] = X;
     d["y"] = Y;
-    d["j11"] = full_array(g, pxx);
-    d["j12"] = full_array(g, pxy);
-    d["j22"] = full_array(g, pyy);
+    d["j11"] = j11;
+    d["j12"] = j12;
+    d["j22"] = j22;
     return d;
 }
 

@@ -1,5 +1,7 @@
 #include "otmesh/mesh.hpp"
 
+#include "otmesh/ma_discretization.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -126,6 +128,26 @@ double integrate_density(const Grid& g, const double* X, const double* Y, const 
         for (std::size_t q = 0; q < r.size(); ++q) total += w[q] * r[q];
     }
     return total;
+}
+
+void map_geometry(const Grid& g, const double* phi, double* X, double* Y, double* j11, double* j12,
+                  double* j22) {
+    const std::size_t n = g.size();
+    std::vector<double> px(n), py(n), pxx(n), pxy(n), pyy(n);
+    grid_derivatives(g, phi, px.data(), py.data(), pxx.data(), pxy.data(), pyy.data());
+    const int mx = g.x.m(), my = g.y.m();
+    for (int i = 0; i < mx; ++i)
+        for (int j = 0; j < my; ++j) {
+            const std::size_t k = std::size_t(i) * my + j;
+            px[k] += g.x.coord(i);
+            py[k] += g.y.coord(j);
+            pxx[k] += 1.0;
+            pyy[k] += 1.0;
+        }
+    full_nodes(g, px.data(), py.data(), X, Y);
+    if (j11) full_values(g, pxx.data(), j11);
+    if (j12) full_values(g, pxy.data(), j12);
+    if (j22) full_values(g, pyy.data(), j22);
 }
 
 }  // namespace otmesh

@@ -111,19 +111,7 @@ void PMA::set_phi(const std::vector<double>& phi) {
     phi_ = phi;
 }
 
-void PMA::nodes(double* X, double* Y) const {
-    const std::size_t n = grid_.size();
-    std::vector<double> px(n), py(n), pxx(n), pxy(n), pyy(n);
-    grid_derivatives(grid_, phi_.data(), px.data(), py.data(), pxx.data(), pxy.data(), pyy.data());
-    const int mx = grid_.x.m(), my = grid_.y.m();
-    for (int i = 0; i < mx; ++i)
-        for (int j = 0; j < my; ++j) {
-            const std::size_t k = std::size_t(i) * my + j;
-            px[k] += grid_.x.coord(i);
-            py[k] += grid_.y.coord(j);
-        }
-    full_nodes(grid_, px.data(), py.data(), X, Y);
-}
+void PMA::nodes(double* X, double* Y) const { map_geometry(grid_, phi_.data(), X, Y); }
 
 std::vector<double> PMA::det() const {
     const std::size_t n = grid_.size();

@@ -56,6 +56,13 @@ def _or(value, default):
     return default if value is None else value
 
 
+def _bar(frac: float, elapsed: float, width: int = 24) -> tuple[str, str]:
+    """The bar "[###---]" for a fraction done, and the estimated time left."""
+    left = elapsed * (1 - frac) / frac if frac > 0.02 else float("nan")
+    done = int(round(width * min(max(frac, 0.0), 1.0)))
+    return "[" + "#" * done + "-" * (width - done) + "]", (f"{left:5.1f}s left" if left == left else "  ...     ")
+
+
 class _Progress:
     """A one-line progress bar on stderr: grid, Newton step, residual, estimated time left."""
 
@@ -70,15 +77,8 @@ class _Progress:
     def __call__(self, level, nlevels, iteration, residual):
         # each grid's share of the work is its size; within a grid assume ~4 Newton steps
         frac = self.before[level] + self.share[level] * min(iteration / 4.0, 0.95)
-        elapsed = time.perf_counter() - self.t0
-        left = elapsed * (1 - frac) / frac if frac > 0.02 else float("nan")
-        width = 24
-        done = int(round(width * frac))
-        bar = "#" * done + "-" * (width - done)
-        eta = f"{left:5.1f}s left" if left == left else "  ...     "
-        self.stream.write(
-            f"\r[{bar}] grid {level + 1}/{nlevels} step {iteration:2d} max|F| {residual:8.2e} {eta}"
-        )
+        bar, eta = _bar(frac, time.perf_counter() - self.t0)
+        self.stream.write(f"\r{bar} grid {level + 1}/{nlevels} step {iteration:2d} max|F| {residual:8.2e} {eta}")
         self.stream.flush()
 
     def close(self):
@@ -249,12 +249,8 @@ def _bl(a) -> int:
     t0 = time.perf_counter()
 
     def progress(t, T, steps):
-        frac = t / T
-        el = time.perf_counter() - t0
-        left = el * (1 - frac) / frac if frac > 0.01 else float("nan")
-        done = int(round(24 * frac))
-        eta = f"{left:5.1f}s left" if left == left else "  ...     "
-        sys.stderr.write(f"\r[{'#' * done}{'-' * (24 - done)}] t = {t:.4f} / {T:g}, step {steps:6d}, {eta}")
+        bar, eta = _bar(t / T, time.perf_counter() - t0)
+        sys.stderr.write(f"\r{bar} t = {t:.4f} / {T:g}, step {steps:6d}, {eta}")
 
     snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
     r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing, alpha=a.alpha,

@@ -31,16 +31,7 @@ def _axes(ax, figsize=(6, 6)):
 
 
 def _nodes(mesh):
-    if _is_result(mesh):
-        return mesh.x, mesh.y
-    try:
-        x, y = mesh
-        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError("expected a MeshResult or a pair of node arrays (x, y)") from None
-    if x.shape != y.shape or x.ndim != 2:
-        raise ValueError(f"x and y must both have shape (nx, ny), got {x.shape} and {y.shape}")
-    return x, y
+    return analysis._xy(mesh)  # a MeshResult or a pair (x, y) of (nx, ny) arrays, checked
 
 
 def _window(ax, x, y, zoom):

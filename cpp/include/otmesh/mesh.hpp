@@ -17,6 +17,12 @@ void full_nodes(const Grid& g, const double* xu, const double* yu, double* X, do
 /// Same, for a scalar grid function (periodic copies repeat the value).
 void full_values(const Grid& g, const double* fu, double* F);
 
+/// The map x = xi + grad_h phi of a potential phi on the unknowns: full nodes X, Y and, when the
+/// pointers are not null, the Jacobian J = I + H_h phi on the full grid (j11, j12 = j21, j22), all
+/// with the Monge-Ampere solver's finite differences.
+void map_geometry(const Grid& g, const double* phi, double* X, double* Y, double* j11 = nullptr,
+                  double* j12 = nullptr, double* j22 = nullptr);
+
 /// Minimum over the (n_x - 1)(n_y - 1) cells of the signed area of the quadrilateral
 /// (i,j), (i+1,j), (i+1,j+1), (i,j+1) of the physical mesh (unknown-grid coordinates).
 double min_cell_area(const Grid& g, const double* xu, const double* yu);
