@@ -26,12 +26,7 @@ CArray full_array(const Grid& g, const std::vector<double>& unknowns) {
 std::vector<double> unknowns_of(const Grid& g, const CArray& full) {
     if (full.ndim() != 2 || full.shape(0) != g.x.n || full.shape(1) != g.y.n)
         throw std::invalid_argument("array shape does not match the grid's (nx, ny)");
-    const int mx = g.x.m(), my = g.y.m(), ny = g.y.n;
-    std::vector<double> u(g.size());
-    const double* f = full.data();
-    for (int i = 0; i < mx; ++i)
-        for (int j = 0; j < my; ++j) u[std::size_t(i) * my + j] = f[std::size_t(i) * ny + j];
-    return u;
+    return unknown_values(g, full.data());
 }
 
 py::dict geometry(const Grid& g, const std::vector<double>& phi) {

@@ -130,6 +130,14 @@ double integrate_density(const Grid& g, const double* X, const double* Y, const 
     return total;
 }
 
+std::vector<double> unknown_values(const Grid& g, const double* F) {
+    const int mx = g.x.m(), my = g.y.m(), ny = g.y.n;
+    std::vector<double> u(g.size());
+    for (int i = 0; i < mx; ++i)
+        for (int j = 0; j < my; ++j) u[std::size_t(i) * my + j] = F[std::size_t(i) * ny + j];
+    return u;
+}
+
 void map_geometry(const Grid& g, const double* phi, double* X, double* Y, double* j11, double* j12,
                   double* j22) {
     const std::size_t n = g.size();

@@ -27,15 +27,6 @@ Stencil9 helmholtz(const Grid& g, double gamma) {
     return H;
 }
 
-/// Unknown values from full (nx, ny) values (periodic axes drop their repeated last node).
-std::vector<double> unknowns_of(const Grid& g, const double* full) {
-    const int mx = g.x.m(), my = g.y.m(), ny = g.y.n;
-    std::vector<double> u(g.size());
-    for (int i = 0; i < mx; ++i)
-        for (int j = 0; j < my; ++j) u[std::size_t(i) * my + j] = full[std::size_t(i) * ny + j];
-    return u;
-}
-
 /// The 1-D operator -d^2/dx^2 of an axis on its unknowns (ghost rules folded in), as
 /// T = V diag(lambda) V^-1 with V = W^-1/2 Q from the symmetric W^1/2 T W^-1/2 (W: trapezoid
 /// weights, which make the reflected Neumann operator self-adjoint).
@@ -86,8 +77,8 @@ PMA::PMA(const Grid& grid, PMAOptions options) : grid_(grid), opt_(options) {
     if (!(opt_.eps > 0.0) || !std::isfinite(opt_.eps)) throw std::invalid_argument("PMA: eps must be > 0");
     if (!(opt_.gamma >= 0.0) || !std::isfinite(opt_.gamma))
         throw std::invalid_argument("PMA: gamma must be >= 0");
-    H_ = helmholtz(grid_, opt_.gamma);
     if (opt_.solver == PMASolver::Multigrid) {
+        H_ = helmholtz(grid_, opt_.gamma);
         mg_ = std::make_unique<Multigrid>(H_, opt_.multigrid);
     } else {
         tr_ = std::make_unique<Transform>();
@@ -125,7 +116,7 @@ PMAStep PMA::step(const double* rho_full, double dt) {
     PMAStep out;
     if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("PMA: dt must be finite and > 0");
     const std::size_t n = grid_.size();
-    const std::vector<double> rho = unknowns_of(grid_, rho_full);
+    const std::vector<double> rho = unknown_values(grid_, rho_full);
     const std::vector<double> d0 = det();
     Eigen::VectorXd b(static_cast<Eigen::Index>(n));
     for (std::size_t k = 0; k < n; ++k) {
@@ -184,7 +175,7 @@ PMAStep PMA::step(const double* rho_full, double dt) {
 
 void smooth_nodes(const Grid& g, double* v, int passes) {
     if (passes < 0) throw std::invalid_argument("smooth_nodes: passes must be >= 0");
-    std::vector<double> u = unknowns_of(g, v), t(u.size());
+    std::vector<double> u = unknown_values(g, v), t(u.size());
     const int mx = g.x.m(), my = g.y.m();
     for (int p = 0; p < passes; ++p) {
         for (int i = 0; i < mx; ++i) {

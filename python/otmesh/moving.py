@@ -34,11 +34,6 @@ from .solver import _make_grid
 __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
 
-def otmesh_cell_areas(x, y):
-    from .analysis import cell_areas
-
-    return cell_areas((x, y))
-
 
 @dataclass(frozen=True)
 class PMAStep:
@@ -128,10 +123,6 @@ class PMA:
     def y(self) -> np.ndarray:
         return self._xy()[1]
 
-    def _rho_values(self, rho) -> np.ndarray:
-        v = self._rho(rho)
-        return v
-
     def _rho(self, rho) -> np.ndarray:
         if callable(rho):
             vals = rho(self.x, self.y)
@@ -186,10 +177,11 @@ class PMA:
         result's ``density`` returns those values at the mesh nodes (and only there), and its
         theta is the trapezoid rule of rho det J over the computational grid.
         """
+        from .analysis import cell_areas
         from .densities import Density
         from .solver import MeshResult
 
-        v = np.ones(self.shape) if rho is None else self._rho_values(rho)
+        v = np.ones(self.shape) if rho is None else self._rho(rho)
         full = self._phi_full()
         geo = _core.map_geometry(self._grid, full)
         j11, j12, j22 = geo["j11"], geo["j12"], geo["j22"]
@@ -210,7 +202,7 @@ class PMA:
                     return v
                 raise ValueError("this density is known only at the mesh nodes")
 
-        areas = otmesh_cell_areas(X, Y)
+        areas = cell_areas((X, Y))
         return MeshResult(x=X, y=Y, xi=np.linspace(x0, x1, self.shape[0]), eta=np.linspace(y0, y1, self.shape[1]),
                           phi=full, theta_h=theta, residual=float("nan"), iterations=self.steps,
                           history=np.zeros(0), converged=True, status="pma", message=f"PMA mesh after {self.steps} steps",

@@ -17,6 +17,10 @@ void full_nodes(const Grid& g, const double* xu, const double* yu, double* X, do
 /// Same, for a scalar grid function (periodic copies repeat the value).
 void full_values(const Grid& g, const double* fu, double* F);
 
+/// The unknown-grid values of full (n_x, n_y) values: the inverse of full_values (periodic axes
+/// drop their repeated last node).
+std::vector<double> unknown_values(const Grid& g, const double* F);
+
 /// The map x = xi + grad_h phi of a potential phi on the unknowns: full nodes X, Y and, when the
 /// pointers are not null, the Jacobian J = I + H_h phi on the full grid (j11, j12 = j21, j22), all
 /// with the Monge-Ampere solver's finite differences.
