@@ -27,10 +27,13 @@ find_package(Eigen3 3.4 CONFIG REQUIRED HINTS "${cmeel_prefix}")
 
 add_library(otmesh_core STATIC
   cpp/src/grid.cpp
+  cpp/src/layout.cpp
   cpp/src/density.cpp
   cpp/src/interpolate.cpp
-  cpp/src/mesh.cpp
+  cpp/src/geometry.cpp
   cpp/src/stencil.cpp
+  cpp/src/smoother.cpp
+  cpp/src/transfer.cpp
   cpp/src/multigrid.cpp
   cpp/src/krylov.cpp
   cpp/src/ma_discretization.cpp
@@ -68,6 +71,7 @@ if(OTMESH_BUILD_PYTHON AND Python_FOUND)
     cpp/bindings/bind_grid.cpp
     cpp/bindings/bind_density.cpp
     cpp/bindings/bind_solver.cpp
+    cpp/bindings/bind_geometry.cpp
     cpp/bindings/bind_exact.cpp
     cpp/bindings/bind_moving.cpp)
   target_link_libraries(_core PRIVATE otmesh_core)

@@ -4,18 +4,13 @@ import pytest
 
 
 def assert_untangled(m):
-    """Every solve the tests run must return an untangled mesh: all signed cell areas > 0."""
-    from otmesh import _core
+    """Every solve the tests run must return an untangled mesh: every cell valid (all its corner
+    Jacobians > 0, which implies a positive signed area or volume)."""
+    from otmesh import analysis
 
-    areas = _core.cell_areas(_grid_of(m), m.x, m.y)
-    assert areas.min() > 0, f"tangled mesh: min cell area {areas.min()}"
+    corners = analysis.corner_jacobians(tuple(m.nodes))
+    assert corners.min() > 0, f"tangled mesh: min corner Jacobian {corners.min()}"
     assert m.min_cell_area > 0
-
-
-def _grid_of(m):
-    from otmesh.solver import _make_grid
-
-    return _make_grid(m.shape, m.domain, m.bc)[0]
 
 
 @pytest.fixture

@@ -114,11 +114,11 @@ def test_tangled_result_is_reported_not_divided_by_zero(ring_meshes):
     m = ring_meshes[0]
     x = m.x.copy()
     x[10, 10], x[11, 10] = x[11, 10], x[10, 10]  # swap two nodes: cells around them fold
-    j11, j12, j22 = (c.copy() for c in m._j)
-    j11[20, 20] = -0.5  # det J < 0 at one node
-    j22[21, 21] = 0.0  # det J = 0 at another (division by zero if unguarded)
-    j11[21, 21] = 0.0
-    bad = dataclasses.replace(m, x=x, _j=(j11, j12, j22), _cache={})
+    J = A.jacobian(m).copy()
+    J[20, 20, 0, 0] = -0.5  # det J < 0 at one node
+    J[21, 21, 1, 1] = 0.0  # det J = 0 at another (division by zero if unguarded)
+    J[21, 21, 0, 0] = 0.0
+    bad = dataclasses.replace(m, nodes=(x, m.y), _jac=J, _cache={})
     with np.errstate(all="raise"):  # any unguarded 1/0 or 0/0 would raise FloatingPointError
         with pytest.warns(A.TangledMeshWarning, match="tangled"):
             s = A.summary(bad)

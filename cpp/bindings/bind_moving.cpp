@@ -1,30 +1,81 @@
-// Moving meshes: PMA, the monitor smoothing filter, and the moving-mesh finite-volume solver.
+// Moving meshes: PMA (2-D and 3-D), the monitor smoothing filter, and the moving-mesh
+// finite-volume solver (2-D).
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstring>
 
+#include "arrays.hpp"
 #include "bindings.hpp"
 #include "otmesh/finite_volume.hpp"
+#include "otmesh/geometry.hpp"
 #include "otmesh/pma.hpp"
 
 namespace py = pybind11;
 using namespace otmesh;
+using otmesh_bind::CArray;
 
 namespace {
 
-using CArray = py::array_t<double, py::array::c_style>;
-
-void require_shape(const CArray& a, py::ssize_t n0, py::ssize_t n1, const char* what) {
-    if (a.ndim() != 2 || a.shape(0) != n0 || a.shape(1) != n1)
-        throw std::invalid_argument(std::string(what) + " must have shape (" + std::to_string(n0) + ", " +
-                                    std::to_string(n1) + ")");
+void require_shape2(const CArray& a, py::ssize_t n0, py::ssize_t n1, const char* what) {
+    otmesh_bind::require_shape(a, {n0, n1}, what);
 }
 
 CArray array2(py::ssize_t n0, py::ssize_t n1, const double* src) {
     CArray out({n0, n1});
     std::memcpy(out.mutable_data(), src, std::size_t(n0 * n1) * sizeof(double));
     return out;
+}
+
+template <int D>
+void bind_pma_dim(py::module_& m, const char* name) {
+    py::class_<PMA<D>>(m, name)
+        .def(py::init<const Grid<D>&, PMAOptions>(), py::arg("grid"), py::arg("options") = PMAOptions{})
+        .def_property_readonly("grid", &PMA<D>::grid)
+        .def("nodes",
+             [](const PMA<D>& p) {
+                 const auto shape = otmesh_bind::full_shape(p.grid());
+                 std::vector<CArray> X;
+                 std::array<double*, D> ptr{};
+                 for (int a = 0; a < D; ++a) {
+                     X.emplace_back(shape);
+                     ptr[std::size_t(a)] = X.back().mutable_data();
+                 }
+                 map_geometry<D>(p.layout(), p.phi().data(), ptr, nullptr);
+                 return py::tuple(py::cast(X));
+             },
+             "The physical nodes: a tuple of D full-grid arrays.")
+        .def_property(
+            "phi", [](const PMA<D>& p) { return CArray(py::ssize_t(p.phi().size()), p.phi().data()); },
+            [](PMA<D>& p, CArray v) {
+                if (v.ndim() != 1) throw std::invalid_argument("PMA: phi must be the flat array of the unknowns");
+                p.set_phi(otmesh::Vector(v.data(), v.data() + v.size()));
+            },
+            "phi on the unknowns, flat (periodic axes drop their last node)")
+        .def("min_det",
+             [](const PMA<D>& p) {
+                 auto d = p.det();
+                 return *std::min_element(d.begin(), d.end());
+             })
+        .def(
+            "step",
+            [](PMA<D>& p, CArray rho, double dt) {
+                otmesh_bind::require_shape(rho, otmesh_bind::full_shape(p.grid()), "rho");
+                py::gil_scoped_release release;
+                return p.step(rho.data(), dt);
+            },
+            py::arg("rho").noconvert(), py::arg("dt"));
+    m.def(
+        "smooth_nodes",
+        [](const Grid<D>& g, CArray v, int passes) {
+            otmesh_bind::require_shape(v, otmesh_bind::full_shape(g), "values");
+            CArray out(otmesh_bind::full_shape(g));
+            std::memcpy(out.mutable_data(), v.data(), std::size_t(v.size()) * sizeof(double));
+            smooth_nodes(g, out.mutable_data(), passes);
+            return out;
+        },
+        py::arg("grid"), py::arg("values").noconvert(), py::arg("passes"));
 }
 
 }  // namespace
@@ -44,54 +95,15 @@ void otmesh_bind::bind_moving(py::module_& m) {
             })
         .def_readwrite("multigrid", &PMAOptions::multigrid)
         .def_readwrite("krylov", &PMAOptions::krylov);
-
-    py::class_<PMA>(m, "PMA")
-        .def(py::init<const Grid&, PMAOptions>(), py::arg("grid"), py::arg("options") = PMAOptions{})
-        .def("nodes",
-             [](const PMA& p) {
-                 const auto& g = p.grid();
-                 std::vector<double> X(std::size_t(g.x.n) * g.y.n), Y(X.size());
-                 p.nodes(X.data(), Y.data());
-                 return py::make_tuple(array2(g.x.n, g.y.n, X.data()), array2(g.x.n, g.y.n, Y.data()));
-             })
-        .def_property(
-            "phi", [](const PMA& p) { return py::array_t<double>(py::ssize_t(p.phi().size()), p.phi().data()); },
-            [](PMA& p, py::array_t<double, py::array::c_style> v) {
-                p.set_phi(std::vector<double>(v.data(), v.data() + v.size()));
-            })
-        .def("min_det", [](const PMA& p) {
-            auto d = p.det();
-            return *std::min_element(d.begin(), d.end());
-        })
-        .def(
-            "step",
-            [](PMA& p, CArray rho, double dt) {
-                require_shape(rho, p.grid().x.n, p.grid().y.n, "rho");
-                PMAStep s;
-                {
-                    py::gil_scoped_release release;
-                    s = p.step(rho.data(), dt);
-                }
-                py::dict d;
-                d["accepted"] = s.accepted;
-                d["min_det"] = s.min_det;
-                d["min_area"] = s.min_area;
-                d["max_rhs"] = s.max_rhs;
-                d["krylov_iterations"] = s.krylov_iterations;
-                d["message"] = s.message;
-                return d;
-            },
-            py::arg("rho").noconvert(), py::arg("dt"));
-
-    m.def(
-        "smooth_nodes",
-        [](const Grid& g, CArray v, int passes) {
-            require_shape(v, g.x.n, g.y.n, "values");
-            CArray out = array2(g.x.n, g.y.n, v.data());
-            smooth_nodes(g, out.mutable_data(), passes);
-            return out;
-        },
-        py::arg("grid"), py::arg("values").noconvert(), py::arg("passes"));
+    py::class_<PMAStep>(m, "PMAStep", "What one PMA step did.")
+        .def_readonly("accepted", &PMAStep::accepted)
+        .def_readonly("min_det", &PMAStep::min_det)
+        .def_readonly("min_corner", &PMAStep::min_corner)
+        .def_readonly("max_rhs", &PMAStep::max_rhs)
+        .def_readonly("krylov_iterations", &PMAStep::krylov_iterations)
+        .def_readonly("message", &PMAStep::message);
+    bind_pma_dim<2>(m, "PMA2");
+    bind_pma_dim<3>(m, "PMA3");
 
     py::class_<ScalarFlux>(m, "ScalarFlux")
         .def(py::init([](const std::string& kind, double a, double b) {
@@ -120,15 +132,15 @@ void otmesh_bind::bind_moving(py::module_& m) {
         .def(py::init<int, int, FVOptions>(), py::arg("ncx"), py::arg("ncy"), py::arg("options"))
         .def("set_mesh",
              [](MovingFV& s, CArray X, CArray Y) {
-                 require_shape(X, s.ncx() + 1, s.ncy() + 1, "x");
-                 require_shape(Y, s.ncx() + 1, s.ncy() + 1, "y");
+                 require_shape2(X, s.ncx() + 1, s.ncy() + 1, "x");
+                 require_shape2(Y, s.ncx() + 1, s.ncy() + 1, "y");
                  s.set_mesh(X.data(), Y.data());
              },
              py::arg("x").noconvert(), py::arg("y").noconvert())
         .def_property(
             "u", [](const MovingFV& s) { return array2(s.ncx(), s.ncy(), s.u().data()); },
             [](MovingFV& s, CArray u) {
-                require_shape(u, s.ncx(), s.ncy(), "u");
+                require_shape2(u, s.ncx(), s.ncy(), "u");
                 s.set_state(u.data());
             })
         .def_property_readonly("areas", [](const MovingFV& s) { return array2(s.ncx(), s.ncy(), s.areas().data()); })
@@ -157,8 +169,8 @@ void otmesh_bind::bind_moving(py::module_& m) {
         .def(
             "remap",
             [](MovingFV& s, CArray X, CArray Y) {
-                require_shape(X, s.ncx() + 1, s.ncy() + 1, "x");
-                require_shape(Y, s.ncx() + 1, s.ncy() + 1, "y");
+                require_shape2(X, s.ncx() + 1, s.ncy() + 1, "x");
+                require_shape2(Y, s.ncx() + 1, s.ncy() + 1, "y");
                 py::gil_scoped_release release;
                 return s.remap(X.data(), Y.data());
             },

@@ -1,46 +1,56 @@
-#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include <cstring>
-
+#include "arrays.hpp"
 #include "bindings.hpp"
-#include "otmesh/ma_discretization.hpp"
-#include "otmesh/mesh.hpp"
 #include "otmesh/monge_ampere.hpp"
 
 namespace py = pybind11;
 using namespace otmesh;
+using otmesh_bind::CArray;
 
 namespace {
 
-using CArray = py::array_t<double, py::array::c_style>;
+template <int D>
+void bind_solver_dim(py::module_& m, const char* result_name) {
+    using R = MongeAmpereResult<D>;
+    py::class_<R>(m, result_name, "What solve_monge_ampere returns: phi, theta_h and the solver's report.")
+        .def_readonly("grid", &R::grid)
+        .def_property_readonly(
+            "phi", [](const R& r) { return otmesh_bind::full_array(Layout<D>(r.grid), r.phi); },
+            "phi on all nodes (periodic copies repeat), shape (n_0, ..., n_{D-1}), weighted mean zero")
+        .def_readonly("log_theta_h", &R::log_theta_h)
+        .def_readonly("residual", &R::residual, "max |F| at the returned phi")
+        .def_readonly("iterations", &R::iterations, "Newton steps on the finest grid")
+        .def_readonly("krylov_iterations", &R::krylov_iterations)
+        .def_property_readonly(
+            "history", [](const R& r) { return CArray(py::ssize_t(r.history.size()), r.history.data()); },
+            "max |F| before each Newton step on the finest grid, and at the end")
+        .def_readonly("levels", &R::levels)
+        .def_property_readonly("status", [](const R& r) { return to_string(r.status); })
+        .def_property_readonly("converged", &R::converged)
+        .def_readonly("message", &R::message)
+        .def_readonly("min_corner_jacobian", &R::min_corner_jacobian)
+        .def_readonly("min_det", &R::min_det)
+        .def_readonly("rounding_level", &R::rounding_level);
 
-CArray full_array(const Grid& g, const std::vector<double>& unknowns) {
-    CArray out({py::ssize_t(g.x.n), py::ssize_t(g.y.n)});
-    full_values(g, unknowns.data(), out.mutable_data());
-    return out;
-}
-
-/// Unknown-grid values from a full (nx, ny) array.
-std::vector<double> unknowns_of(const Grid& g, const CArray& full) {
-    if (full.ndim() != 2 || full.shape(0) != g.x.n || full.shape(1) != g.y.n)
-        throw std::invalid_argument("array shape does not match the grid's (nx, ny)");
-    return unknown_values(g, full.data());
-}
-
-py::dict geometry(const Grid& g, const std::vector<double>& phi) {
-    const py::ssize_t nx = g.x.n, ny = g.y.n;
-    CArray X({nx, ny}), Y({nx, ny}), j11({nx, ny}), j12({nx, ny}), j22({nx, ny});
-    map_geometry(g, phi.data(), X.mutable_data(), Y.mutable_data(), j11.mutable_data(), j12.mutable_data(),
-                 j22.mutable_data());
-    py::dict d;
-    d["x"] = X;
-    d["y"] = Y;
-    d["j11"] = j11;
-    d["j12"] = j12;
-    d["j22"] = j22;
-    return d;
+    m.def(
+        "solve_monge_ampere",
+        [](const Grid<D>& g, std::shared_ptr<Density> rho, const NewtonOptions& opt, py::object callback) {
+            NewtonCallback cb = [callback](int level, int nlevels, int it, double res) {
+                py::gil_scoped_acquire gil;
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                if (!callback.is_none()) callback(level, nlevels, it, res);
+            };
+            py::gil_scoped_release release;
+            return solve_monge_ampere<D>(g, *rho, opt, cb);
+        },
+        py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
+        "Solve the Monge-Ampere mesh equation on the grid.");
+    m.def("nested_grids", &nested_grids<D>, py::arg("grid"), py::arg("options"),
+          "The grids of nested iteration, coarsest first.");
+    m.def("solver_memory_estimate", &solver_memory_estimate<D>, py::arg("grid"), py::arg("options"),
+          "Estimated peak memory of a solve, in bytes.");
 }
 
 }  // namespace
@@ -70,84 +80,21 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readwrite("forcing_max", &NewtonOptions::forcing_max)
         .def_readwrite("multigrid", &NewtonOptions::multigrid)
         .def_readwrite("krylov", &NewtonOptions::krylov);
-
-    m.def(
-        "solve_monge_ampere",
-        [](const Grid& g, std::shared_ptr<Density> rho, const NewtonOptions& opt,
-           py::object callback) {
-            NewtonCallback cb = [callback](int level, int nlevels, int it, double res) {
-                py::gil_scoped_acquire gil;
-                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-                if (!callback.is_none()) callback(level, nlevels, it, res);
-            };
-            MongeAmpereResult r;
-            {
-                py::gil_scoped_release release;
-                r = solve_monge_ampere(g, *rho, opt, cb);
-            }
-            py::dict d;
-            d["phi"] = full_array(g, r.phi);
-            d["log_theta_h"] = r.log_theta_h;
-            d["residual"] = r.residual;
-            d["iterations"] = r.iterations;
-            d["krylov_iterations"] = r.krylov_iterations;
-            d["history"] = py::array_t<double>(py::ssize_t(r.history.size()), r.history.data());
-            d["status"] = to_string(r.status);
-            d["converged"] = r.converged();
-            d["message"] = r.message;
-            d["min_cell_area"] = r.min_cell_area;
-            d["min_det"] = r.min_det;
-            d["rounding_level"] = r.rounding_level;
-            py::list levels;
-            for (const auto& L : r.levels) {
-                py::dict l;
-                l["nx"] = L.nx;
-                l["ny"] = L.ny;
-                l["newton_iterations"] = L.newton_iterations;
-                l["krylov_iterations"] = L.krylov_iterations;
-                l["continuation_steps"] = L.continuation_steps;
-                l["residual"] = L.residual;
-                l["seconds"] = L.seconds;
-                l["converged"] = L.converged;
-                l["skipped"] = L.skipped;
-                levels.append(l);
-            }
-            d["levels"] = levels;
-            return d;
-        },
-        py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
-        "Solve the Monge-Ampere mesh equation; returns a dict of numpy arrays and figures.");
-
-    m.def("nested_grids", &nested_grids, py::arg("grid"), py::arg("options"),
-          "The grids of nested iteration, coarsest first.");
-
-    m.def(
-        "map_geometry",
-        [](const Grid& g, CArray phi_full) { return geometry(g, unknowns_of(g, phi_full)); },
-        py::arg("grid"), py::arg("phi").noconvert(),
-        "Nodes x, y and Jacobian entries j11, j12, j22 of x = xi + grad phi (full (nx, ny)).");
-
-    m.def(
-        "integrate_density",
-        [](const Grid& g, CArray X, CArray Y, std::shared_ptr<Density> rho) {
-            if (X.ndim() != 2 || X.shape(0) != g.x.n || X.shape(1) != g.y.n || Y.ndim() != 2 ||
-                Y.shape(0) != g.x.n || Y.shape(1) != g.y.n)
-                throw std::invalid_argument("integrate_density: X, Y must be (nx, ny)");
-            py::gil_scoped_release release;
-            return integrate_density(g, X.data(), Y.data(), *rho);
-        },
-        py::arg("grid"), py::arg("x").noconvert(), py::arg("y").noconvert(), py::arg("density"));
-
-    m.def(
-        "cell_areas",
-        [](const Grid& g, CArray X, CArray Y) {
-            if (X.ndim() != 2 || X.shape(0) != g.x.n || X.shape(1) != g.y.n || Y.ndim() != 2 ||
-                Y.shape(0) != g.x.n || Y.shape(1) != g.y.n)
-                throw std::invalid_argument("cell_areas: X, Y must be (nx, ny)");
-            auto a = cell_areas(g, X.data(), Y.data());
-            CArray out({py::ssize_t(g.x.n - 1), py::ssize_t(g.y.n - 1)});
-            std::memcpy(out.mutable_data(), a.data(), a.size() * sizeof(double));
-            return out;
-        },
-        py::arg("grid"), py::arg("x").noconvert(), py::arg("y").noconvert());
+    py::class_<LevelReport>(m, "LevelReport", "What happened on one grid of the nested iteration.")
+        .def_readonly("nodes", &LevelReport::nodes)
+        .def_readonly("newton_iterations", &LevelReport::newton_iterations)
+        .def_readonly("krylov_iterations", &LevelReport::krylov_iterations)
+        .def_readonly("continuation_steps", &LevelReport::continuation_steps)
+        .def_readonly("residual", &LevelReport::residual)
+        .def_readonly("seconds", &LevelReport::seconds)
+        .def_readonly("converged", &LevelReport::converged)
+        .def_readonly("skipped", &LevelReport::skipped)
+        .def("__repr__", [](const LevelReport& r) {
+            return "LevelReport(nodes=" + otmesh_bind::shape_text(r.nodes) + ", newton_iterations=" +
+                   std::to_string(r.newton_iterations) + ", krylov_iterations=" + std::to_string(r.krylov_iterations) +
+                   ", continuation_steps=" + std::to_string(r.continuation_steps) +
+                   ", converged=" + (r.converged ? "True" : "False") + (r.skipped ? ", skipped=True" : "") + ")";
+        });
+    bind_solver_dim<2>(m, "MongeAmpereResult2");
+    bind_solver_dim<3>(m, "MongeAmpereResult3");
 }

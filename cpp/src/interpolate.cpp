@@ -36,8 +36,7 @@ Weights1D cubic_weights(const Axis& from, const Axis& to) {
         const double u = q - k;  // in [0, 1]
         // Lagrange basis on nodes k-1, k, k+1, k+2 at offset u from node k
         const double a = u + 1, b = u, c = u - 1, d = u - 2;
-        out.w[std::size_t(t)] = {-b * c * d / 6.0, a * c * d / 2.0, -a * b * d / 2.0,
-                                 a * b * c / 6.0};
+        out.w[std::size_t(t)] = {-b * c * d / 6.0, a * c * d / 2.0, -a * b * d / 2.0, a * b * c / 6.0};
         for (int s = 0; s < 4; ++s) out.idx[std::size_t(t)][std::size_t(s)] = fold_index(from, k - 1 + s);
     }
     return out;
@@ -45,35 +44,42 @@ Weights1D cubic_weights(const Axis& from, const Axis& to) {
 
 }  // namespace
 
-std::vector<double> interpolate_cubic(const Grid& from, const std::vector<double>& values,
-                                      const Grid& to) {
+template <int D>
+Vector interpolate_cubic(const Grid<D>& from, const Vector& values, const Grid<D>& to) {
     if (values.size() != from.size())
         throw std::invalid_argument("interpolate_cubic: values do not match the source grid");
-    if (from.x.bc != to.x.bc || from.y.bc != to.y.bc)
-        throw std::invalid_argument("interpolate_cubic: grids have different boundary conditions");
-    const auto wx = cubic_weights(from.x, to.x), wy = cubic_weights(from.y, to.y);
-    const int mxf = from.x.m(), myf = from.y.m(), mxt = to.x.m(), myt = to.y.m();
-    // along y first: (mxf, myt), then along x: (mxt, myt)
-    std::vector<double> tmp(std::size_t(mxf) * myt), out(std::size_t(mxt) * myt);
-#pragma omp parallel for schedule(static) if (mxf > 64)
-    for (int i = 0; i < mxf; ++i)
-        for (int j = 0; j < myt; ++j) {
-            double s = 0;
-            for (int q = 0; q < 4; ++q)
-                s += wy.w[std::size_t(j)][std::size_t(q)] *
-                     values[std::size_t(i) * myf + std::size_t(wy.idx[std::size_t(j)][std::size_t(q)])];
-            tmp[std::size_t(i) * myt + j] = s;
+    for (int a = 0; a < D; ++a)
+        if (from.axis(a).bc != to.axis(a).bc)
+            throw std::invalid_argument("interpolate_cubic: grids have different boundary conditions");
+    // axis by axis: the array has axes < a on `to`, axes >= a on `from`
+    std::array<int, D> shape = from.unknowns();
+    Vector cur = values, next;
+    for (int a = 0; a < D; ++a) {
+        const int mf = from.axis(a).m(), mt = to.axis(a).m();
+        const Weights1D w = cubic_weights(from.axis(a), to.axis(a));
+        std::size_t outer = 1, inner = 1;
+        for (int b = 0; b < a; ++b) outer *= std::size_t(shape[std::size_t(b)]);
+        for (int b = a + 1; b < D; ++b) inner *= std::size_t(shape[std::size_t(b)]);
+        next.resize(outer * std::size_t(mt) * inner);
+        const std::ptrdiff_t rows = std::ptrdiff_t(outer * std::size_t(mt));
+#pragma omp parallel for schedule(static) if (std::size_t(rows) * inner > 8192)
+        for (std::ptrdiff_t r = 0; r < rows; ++r) {
+            const std::size_t o = std::size_t(r) / std::size_t(mt), t = std::size_t(r) % std::size_t(mt);
+            double* dst = next.data() + (o * std::size_t(mt) + t) * inner;
+            for (std::size_t i = 0; i < inner; ++i) dst[i] = 0.0;
+            for (int q = 0; q < 4; ++q) {
+                const double wq = w.w[t][std::size_t(q)];
+                const double* src = cur.data() + (o * std::size_t(mf) + std::size_t(w.idx[t][std::size_t(q)])) * inner;
+                for (std::size_t i = 0; i < inner; ++i) dst[i] += wq * src[i];
+            }
         }
-#pragma omp parallel for schedule(static) if (mxt > 64)
-    for (int i = 0; i < mxt; ++i)
-        for (int j = 0; j < myt; ++j) {
-            double s = 0;
-            for (int q = 0; q < 4; ++q)
-                s += wx.w[std::size_t(i)][std::size_t(q)] *
-                     tmp[std::size_t(wx.idx[std::size_t(i)][std::size_t(q)]) * myt + j];
-            out[std::size_t(i) * myt + j] = s;
-        }
-    return out;
+        shape[std::size_t(a)] = mt;
+        cur.swap(next);
+    }
+    return cur;
 }
+
+template Vector interpolate_cubic<2>(const Grid<2>&, const Vector&, const Grid<2>&);
+template Vector interpolate_cubic<3>(const Grid<3>&, const Vector&, const Grid<3>&);
 
 }  // namespace otmesh

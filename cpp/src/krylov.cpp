@@ -1,72 +1,91 @@
 #include "otmesh/krylov.hpp"
 
+#include "otmesh/reduce.hpp"
+
+#include <Eigen/Core>
 #include <cmath>
 #include <stdexcept>
-#include <vector>
 
 namespace otmesh {
 namespace {
 
-// Vector kernels threaded with OpenMP (Eigen's are serial under EIGEN_DONT_PARALLELIZE).
-constexpr Eigen::Index kParallelMin = 1 << 15;
+// Vector kernels threaded with OpenMP.
+constexpr std::ptrdiff_t kParallelMin = 1 << 15;
 
-double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    const Eigen::Index n = a.size();
-    double s = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : s) if (n > kParallelMin)
-    for (Eigen::Index k = 0; k < n; ++k) s += a[k] * b[k];
-    return s;
+double dot(const Vector& a, const Vector& b) {
+    const double* pa = a.data();
+    const double* pb = b.data();
+    return blocked_sum(a.size(), [&](std::size_t k) { return pa[k] * pb[k]; });
 }
 
-void axpy(double alpha, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-    const Eigen::Index n = x.size();
+void axpy(double alpha, const Vector& x, Vector& y) {
+    const std::ptrdiff_t n = std::ptrdiff_t(x.size());
+    const double* px = x.data();
+    double* py = y.data();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (Eigen::Index k = 0; k < n; ++k) y[k] += alpha * x[k];
+    for (std::ptrdiff_t k = 0; k < n; ++k) py[k] += alpha * px[k];
 }
 
-void scaled(const Eigen::VectorXd& x, double alpha, Eigen::VectorXd& y) {
-    const Eigen::Index n = x.size();
+void scaled(const Vector& x, double alpha, Vector& y) {
+    const std::ptrdiff_t n = std::ptrdiff_t(x.size());
+    const double* px = x.data();
+    double* py = y.data();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (Eigen::Index k = 0; k < n; ++k) y[k] = alpha * x[k];
+    for (std::ptrdiff_t k = 0; k < n; ++k) py[k] = alpha * px[k];
 }
 
 }  // namespace
 
-KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Eigen::VectorXd& b,
-                    Eigen::VectorXd& x, double rtol, const KrylovOptions& opt) {
-    if (opt.restart < 1 || opt.max_iterations < 1)
-        throw std::invalid_argument("krylov options out of range");
+KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vector& b, Vector& x, double rtol,
+                    const KrylovOptions& opt) {
+    KrylovWorkspace work;
+    return fgmres(A, M, b, x, rtol, opt, work);
+}
+
+KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vector& b, Vector& x, double rtol,
+                    const KrylovOptions& opt, KrylovWorkspace& work) {
+    if (opt.restart < 1 || opt.max_iterations < 1) throw std::invalid_argument("krylov options out of range");
+    if (x.size() != b.size()) throw std::invalid_argument("fgmres: x and b differ in size");
     KrylovResult res;
     const double bnorm = std::sqrt(dot(b, b));
     if (bnorm == 0.0) {
-        x.setZero();
+        std::fill(x.begin(), x.end(), 0.0);
         res.relative_residual = 0.0;
         res.converged = true;
         return res;
     }
     const int m = opt.restart;
-    std::vector<Eigen::VectorXd> V, Z;
+    const std::size_t n = b.size();
+    auto& V = work.V;
+    auto& Z = work.Z;
+    for (auto* vs : {&V, &Z})
+        for (auto& v : *vs)
+            if (v.size() != n) v.resize(n);
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + 1, m);
     Eigen::VectorXd cs(m), sn(m), g(m + 1);
-    Eigen::VectorXd r(b.size()), w(b.size());
+    Vector& r = work.r;
+    Vector& w = work.w;
+    r.resize(n);
+    w.resize(n);
     while (res.iterations < opt.max_iterations) {
-        A(x, r);
-        r = b - r;
+        A(x.data(), r.data());
+#pragma omp parallel for schedule(static) if (n > std::size_t(kParallelMin))
+        for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) r[std::size_t(k)] = b[std::size_t(k)] - r[std::size_t(k)];
         double beta = std::sqrt(dot(r, r));
         res.relative_residual = beta / bnorm;
         if (res.relative_residual <= rtol) {
             res.converged = true;
             return res;
         }
-        if (V.empty()) V.emplace_back(b.size());
+        if (V.empty()) V.emplace_back(n);
         scaled(r, 1.0 / beta, V[0]);
         g.setZero();
         g[0] = beta;
         int k = 0;
         for (; k < m && res.iterations < opt.max_iterations; ++k) {
-            if (int(Z.size()) <= k) Z.emplace_back(b.size());
-            M(V[std::size_t(k)], Z[std::size_t(k)]);
-            A(Z[std::size_t(k)], w);
+            if (int(Z.size()) <= k) Z.emplace_back(n);
+            M(V[std::size_t(k)].data(), Z[std::size_t(k)].data());
+            A(Z[std::size_t(k)].data(), w.data());
             ++res.iterations;
             // modified Gram-Schmidt, twice for stability (cheap next to a multigrid cycle)
             for (int pass = 0; pass < 2; ++pass)
@@ -77,7 +96,7 @@ KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Eige
                 }
             const double hn = std::sqrt(dot(w, w));
             H(k + 1, k) = hn;
-            if (int(V.size()) <= k + 1) V.emplace_back(b.size());
+            if (int(V.size()) <= k + 1) V.emplace_back(n);
             if (hn > 0) scaled(w, 1.0 / hn, V[std::size_t(k + 1)]);
             for (int i = 0; i < k; ++i) {
                 const double t = cs[i] * H(i, k) + sn[i] * H(i + 1, k);

@@ -6,56 +6,25 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "otmesh/mesh.hpp"
+#include "otmesh/geometry.hpp"
+#include "stencil_kernel.hpp"
 
 namespace otmesh {
 
-void grid_derivatives(const Grid& g, const double* f, double* fx, double* fy, double* fxx,
-                      double* fxy, double* fyy) {
-    const int mx = g.x.m(), my = g.y.m();
-    const double hx = g.x.h(), hy = g.y.h();
-    const double ihx2 = 1.0 / (hx * hx), ihy2 = 1.0 / (hy * hy), i2hx = 0.5 / hx,
-                 i2hy = 0.5 / hy, i4hxy = 0.25 / (hx * hy);
-#pragma omp parallel for schedule(static) if (mx > 64)
-    for (int i = 0; i < mx; ++i) {
-        const double* rm = f + std::size_t(g.x.prev(i)) * my;
-        const double* r0 = f + std::size_t(i) * my;
-        const double* rp = f + std::size_t(g.x.next(i)) * my;
-        for (int j = 0; j < my; ++j) {
-            const int jm = g.y.prev(j), jp = g.y.next(j);
-            const std::size_t k = std::size_t(i) * my + j;
-            // nested differences: each subtraction of close values is exact (Sterbenz), so the
-            // rounding error is eps |first differences|, not eps |f|
-            fx[k] = (rp[j] - rm[j]) * i2hx;
-            fy[k] = (r0[jp] - r0[jm]) * i2hy;
-            fxx[k] = ((rp[j] - r0[j]) - (r0[j] - rm[j])) * ihx2;
-            fyy[k] = ((r0[jp] - r0[j]) - (r0[j] - r0[jm])) * ihy2;
-            fxy[k] = ((rp[jp] - rp[jm]) - (rm[jp] - rm[jm])) * i4hxy;
-        }
-    }
-}
-
-MADiscretization::MADiscretization(const Grid& grid, const Density& density)
-    : grid_(grid), density_(density) {
-    const int mx = grid.x.m(), my = grid.y.m();
-    xi_.resize(grid.size());
-    eta_.resize(grid.size());
-    for (int i = 0; i < mx; ++i)
-        for (int j = 0; j < my; ++j) {
-            xi_[std::size_t(i) * my + j] = grid.x.coord(i);
-            eta_[std::size_t(i) * my + j] = grid.y.coord(j);
-        }
+template <int D>
+MADiscretization<D>::MADiscretization(const Grid<D>& grid, const Density& density)
+    : layout_(std::make_shared<const Layout<D>>(grid)), density_(density) {
+    require_dimension(density, D);
+    xi_ = layout_->coordinates();
+    for (int a = 0; a < D; ++a) any_periodic_ = any_periodic_ || grid.axis(a).bc == Boundary::Periodic;
 }
 
 namespace {
-/// Coordinates wrapped into [lo, hi) on a periodic axis (densities are sampled in the domain).
-inline double wrap(double v, const Axis& a) {
-    if (a.bc != Boundary::Periodic) return v;
-    const double L = a.length();
-    return a.lo + (v - a.lo) - L * std::floor((v - a.lo) / L);
-}
 
-void check_density_values(const MAState& st, std::size_t n) {
+constexpr std::size_t kPointwiseParallel = 65536;
+
+template <int D>
+void check_density_values(const MAState<D>& st, std::size_t n) {
     std::size_t bad = 0, first = 0;
     for (std::size_t k = 0; k < n; ++k) {
         const double r = st.rho[k];
@@ -67,148 +36,267 @@ void check_density_values(const MAState& st, std::size_t n) {
     if (bad) {
         std::ostringstream os;
         os << "density is not finite and positive at " << bad << " of " << n
-           << " evaluation points; first at (x, y) = (" << st.x[first] << ", " << st.y[first]
-           << ") with value " << st.rho[first];
+           << " evaluation points; first at x = (";
+        for (int a = 0; a < D; ++a) os << (a ? ", " : "") << st.x[first * D + std::size_t(a)];
+        os << ") with value " << st.rho[first];
         throw std::invalid_argument(os.str());
     }
 }
+
 }  // namespace
 
-void MADiscretization::evaluate(const double* phi, bool gradient, MAState& st) const {
-    const std::size_t n = grid_.size();
-    st.x.resize(n);
-    st.y.resize(n);
-    st.j11.resize(n);
-    st.j12.resize(n);
-    st.j22.resize(n);
-    grid_derivatives(grid_, phi, st.x.data(), st.y.data(), st.j11.data(), st.j12.data(),
-                     st.j22.data());
-    if (!base_[0].empty()) {
-        for (std::size_t k = 0; k < n; ++k) {
-            st.x[k] += base_[0][k];
-            st.y[k] += base_[1][k];
-            st.j11[k] += base_[2][k];
-            st.j12[k] += base_[3][k];
-            st.j22[k] += base_[4][k];
+template <int D>
+void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>& st) const {
+    const Layout<D>& lay = *layout_;
+    const std::size_t n = lay.size();
+    st.x.resize(n * D);
+    st.jac.resize(n * NJ);
+    st.det.resize(n);
+    grid_derivatives(lay, phi, st.x.data(), st.jac.data());
+    const bool split = !base_grad_.empty();
+    double min_det = std::numeric_limits<double>::infinity();
+    int not_pd = 0;
+#pragma omp parallel for schedule(static) reduction(min : min_det) reduction(+ : not_pd) if (n > kPointwiseParallel)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(n); ++kk) {
+        const std::size_t k = std::size_t(kk);
+        double* xk = st.x.data() + k * D;
+        double* jk = st.jac.data() + k * NJ;
+        for (int a = 0; a < D; ++a) {
+            if (split) xk[a] += base_grad_[k * D + std::size_t(a)];
+            xk[a] += xi_[k * D + std::size_t(a)];
         }
-    }
-    double min_det = std::numeric_limits<double>::infinity(), min_j11 = min_det;
-#pragma omp parallel for schedule(static) reduction(min : min_det, min_j11) if (n > 65536)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
-        st.x[k] += xi_[k];
-        st.y[k] += eta_[k];
-        st.j11[k] += 1.0;
-        st.j22[k] += 1.0;
-        const double det = st.j11[k] * st.j22[k] - st.j12[k] * st.j12[k];
+        for (int c = 0; c < NJ; ++c)
+            if (split) jk[c] += base_hess_[k * NJ + std::size_t(c)];
+        for (int a = 0; a < D; ++a) jk[sym_index(D, a, a)] += 1.0;
+        const double det = sym_det<D>(jk);
+        st.det[k] = det;
         min_det = std::min(min_det, det);
-        min_j11 = std::min(min_j11, st.j11[k]);
+        not_pd += sym_positive_definite<D>(jk) ? 0 : 1;
     }
     st.min_det = min_det;
-    st.min_j11 = min_j11;
-    const bool pd = min_det > 0.0 && min_j11 > 0.0 && std::isfinite(min_det);
-    st.min_cell_area = pd ? min_cell_area(grid_, st.x.data(), st.y.data()) : -1.0;
-    st.admissible = pd && st.min_cell_area > 0.0;
+    st.positive = not_pd == 0 && std::isfinite(min_det);
+    st.min_corner = -1.0;
+    st.admissible = false;
+    if (!st.positive) return;
+    const CellCheck cells = check_cells(lay, st.x.data());
+    st.min_corner = cells.min_corner;
+    st.admissible = cells.invalid == 0 && std::isfinite(cells.min_corner);
     if (!st.admissible) return;
     st.rho.resize(n);
-    if (gradient) {
-        st.rho_x.resize(n);
-        st.rho_y.resize(n);
+    if (gradient) st.grad.resize(n * D);
+    const double* pts = st.x.data();
+    if (any_periodic_) {
+        wrapped_.resize(n * D);
+        for (std::size_t k = 0; k < n; ++k)
+            for (int a = 0; a < D; ++a) wrapped_[k * D + std::size_t(a)] = lay.wrap(a, st.x[k * D + std::size_t(a)]);
+        pts = wrapped_.data();
     }
-    const bool wx = grid_.x.bc == Boundary::Periodic, wy = grid_.y.bc == Boundary::Periodic;
-    const double* px = st.x.data();
-    const double* py = st.y.data();
-    if (wx || wy) {
-        wx_.resize(n);
-        wy_.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            wx_[k] = wrap(st.x[k], grid_.x);
-            wy_[k] = wrap(st.y[k], grid_.y);
-        }
-        px = wx_.data();
-        py = wy_.data();
-    }
-    density_.evaluate(n, px, py, st.rho.data(), gradient ? st.rho_x.data() : nullptr,
-                      gradient ? st.rho_y.data() : nullptr);
+    density_.evaluate(n, D, pts, st.rho.data(), gradient ? st.grad.data() : nullptr);
     check_density_values(st, n);
 }
 
-void MADiscretization::residual(double t, double s, MAState& st) const {
-    const std::size_t n = grid_.size();
+template <int D>
+void MADiscretization<D>::residual(double t, double s, MAState<D>& st) const {
+    const std::size_t n = layout_->size();
     st.F.resize(n);
-#pragma omp parallel for schedule(static) if (n > 65536)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
-        const double det = st.j11[k] * st.j22[k] - st.j12[k] * st.j12[k];
-        st.F[k] = t * std::log(st.rho[k]) + std::log(det) - s;
-    }
+#pragma omp parallel for schedule(static) if (n > kPointwiseParallel)
+    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k)
+        st.F[std::size_t(k)] = t * std::log(st.rho[std::size_t(k)]) + std::log(st.det[std::size_t(k)]) - s;
 }
 
-void MADiscretization::linearize(const MAState& st, double t, Stencil9& L) const {
-    if (L.size() != grid_.size()) L = Stencil9(grid_);
-    const std::size_t n = grid_.size();
-    const double hx = grid_.x.h(), hy = grid_.y.h();
-    const double ihx2 = 1.0 / (hx * hx), ihy2 = 1.0 / (hy * hy), i2hx = 0.5 / hx,
-                 i2hy = 0.5 / hy, i2hxy = 0.5 / (hx * hy);
-    double* c[9];
-    for (int q = 0; q < 9; ++q) c[q] = L.slot(q).data();
-#pragma omp parallel for schedule(static) if (n > 65536)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
-        const double det = st.j11[k] * st.j22[k] - st.j12[k] * st.j12[k];
-        const double a11 = st.j22[k] / det, a12 = -st.j12[k] / det, a22 = st.j11[k] / det;
-        const double b1 = t * st.rho_x[k] / st.rho[k], b2 = t * st.rho_y[k] / st.rho[k];
-        // slot 3 (di+1) + (dj+1)
-        c[0][k] = a12 * i2hxy;                 // (-1,-1)
-        c[1][k] = a11 * ihx2 - b1 * i2hx;      // (-1, 0)
-        c[2][k] = -a12 * i2hxy;                // (-1,+1)
-        c[3][k] = a22 * ihy2 - b2 * i2hy;      // ( 0,-1)
-        c[4][k] = -2.0 * (a11 * ihx2 + a22 * ihy2);
-        c[5][k] = a22 * ihy2 + b2 * i2hy;      // ( 0,+1)
-        c[6][k] = -a12 * i2hxy;                // (+1,-1)
-        c[7][k] = a11 * ihx2 + b1 * i2hx;      // (+1, 0)
-        c[8][k] = a12 * i2hxy;                 // (+1,+1)
+template <int D>
+void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P) const {
+    if (P.size() != layout_->size() || P.pattern() != StencilPattern::Edges)
+        P = Stencil<D, float>(layout_, StencilPattern::Edges);
+    const std::size_t n = layout_->size();
+    if (op.layout_ != layout_) {
+        op.layout_ = layout_;
+        for (auto& v : op.a_) v.resize(n);
+        for (auto& v : op.b_) v.resize(n);
     }
-    L.fold();
+    const Grid<D>& g = layout_->grid();
+    double ih2[D], i2h[D], i2hh[D][D];
+    for (int a = 0; a < D; ++a) {
+        const double h = g.axis(a).h();
+        ih2[a] = 1.0 / (h * h);
+        i2h[a] = 0.5 / h;
+        for (int b = 0; b < D; ++b) i2hh[a][b] = 0.5 / (h * g.axis(b).h());
+    }
+    constexpr int K = Stencil<D>::kSlots;
+    float* c[K];
+    for (int s = 0; s < K; ++s) c[s] = P.has_slot(s) ? P.slot(s).data() : nullptr;
+    // slot of the offset +-1 along a (and +-1 along b)
+    auto slot1 = [](int a, int sa) {
+        std::array<int, D> o{};
+        o[std::size_t(a)] = sa;
+        return slot_of<D>(o);
+    };
+    auto slot2 = [](int a, int sa, int b, int sb) {
+        std::array<int, D> o{};
+        o[std::size_t(a)] = sa;
+        o[std::size_t(b)] = sb;
+        return slot_of<D>(o);
+    };
+    int s1[D][2], s2[D][D][2][2];
+    for (int a = 0; a < D; ++a) {
+        s1[a][0] = slot1(a, -1);
+        s1[a][1] = slot1(a, 1);
+        for (int b = 0; b < D; ++b)
+            if (a != b)
+                for (int p = 0; p < 2; ++p)
+                    for (int q = 0; q < 2; ++q) s2[a][b][p][q] = slot2(a, 2 * p - 1, b, 2 * q - 1);
+    }
+    constexpr int centre = Stencil<D>::kCentre;
+#pragma omp parallel for schedule(static) if (n > kPointwiseParallel)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(n); ++kk) {
+        const std::size_t k = std::size_t(kk);
+        double A[NJ];
+        sym_inverse<D>(st.jac.data() + k * NJ, st.det[k], A);
+        for (int q = 0; q < NJ; ++q) op.a_[std::size_t(q)][k] = A[q];
+        const double tr = t / st.rho[k];
+        double diag = 0.0;
+        for (int a = 0; a < D; ++a) op.b_[std::size_t(a)][k] = tr * st.grad[k * D + std::size_t(a)];
+        for (int a = 0; a < D; ++a) {
+            const double bk = op.b_[std::size_t(a)][k];
+            const double aa = A[sym_index(D, a, a)] * ih2[a];
+            const double ba = bk * i2h[a];
+            c[s1[a][0]][k] = float(aa - ba);
+            c[s1[a][1]][k] = float(aa + ba);
+            diag -= 2.0 * aa;
+            for (int b = a + 1; b < D; ++b) {
+                const double ab = A[sym_index(D, a, b)] * i2hh[a][b];
+                c[s2[a][b][1][1]][k] = float(ab);
+                c[s2[a][b][0][0]][k] = float(ab);
+                c[s2[a][b][1][0]][k] = float(-ab);
+                c[s2[a][b][0][1]][k] = float(-ab);
+            }
+        }
+        c[centre][k] = float(diag);
+    }
+    P.fold();
 }
 
-void MADiscretization::set_base(const std::vector<double>& phi_ref) {
-    const std::size_t n = grid_.size();
+template <int D>
+OTMESH_KERNEL void newton_apply_line(const Layout<D>& lay, std::size_t L, const std::array<Vector, sym_size(D)>& A,
+                                     const std::array<Vector, D>& B, const double* v, double* y) {
+    constexpr int NJ = sym_size(D);
+    constexpr int NQ = Layout<D>::kLineOffsets;
+    constexpr int qc = (NQ - 1) / 2;
+    const Grid<D>& g = lay.grid();
+    double ih2[D], i2h[D], i4h[D][D];
+    for (int a = 0; a < D; ++a) {
+        const double h = g.axis(a).h();
+        i2h[a] = 0.5 / h;
+        ih2[a] = 1.0 / (h * h);
+        for (int b = 0; b < D; ++b) i4h[a][b] = 0.25 / (h * g.axis(b).h());
+    }
+    const int ml = lay.line_length();
+    const std::size_t base = L * std::size_t(ml);
+    const double* ln[NQ];
+    for (int q = 0; q < NQ; ++q) ln[q] = v + lay.line_neighbour(L, q) * std::size_t(ml);
+    const double* a[NJ];
+    const double* b[D];
+    for (int q = 0; q < NJ; ++q) a[q] = A[std::size_t(q)].data() + base;
+    for (int q = 0; q < D; ++q) b[q] = B[std::size_t(q)].data() + base;
+    double* yr = y + base;
+    auto node = [&](int j, int jm, int jp) OTMESH_LAMBDA_INLINE {
+        const double f0 = ln[qc][j];
+        double sum = 0.0;
+        detail::unroll<D>([&](auto Aa) OTMESH_LAMBDA_INLINE {
+            constexpr int x = decltype(Aa)::value;
+            constexpr int step = x == D - 1 ? 0 : pow3(D - 2 - x);
+            const double fp = x == D - 1 ? ln[qc][jp] : ln[qc + step][j];
+            const double fm = x == D - 1 ? ln[qc][jm] : ln[qc - step][j];
+            sum += a[sym_index(D, x, x)][j] * (((fp - f0) - (f0 - fm)) * ih2[x]) + b[x][j] * ((fp - fm) * i2h[x]);
+            detail::unroll<D>([&](auto Bb) OTMESH_LAMBDA_INLINE {
+                constexpr int z = decltype(Bb)::value;
+                if constexpr (z > x) {
+                    constexpr int sx = pow3(D - 2 - x);
+                    auto at = [&](int px, int pz) {
+                        if constexpr (z == D - 1) return ln[qc + px * sx][pz > 0 ? jp : jm];
+                        else return ln[qc + px * sx + pz * pow3(D - 2 - z)][j];
+                    };
+                    const double mixed = ((at(1, 1) - at(1, -1)) - (at(-1, 1) - at(-1, -1))) * i4h[x][z];
+                    sum += 2.0 * a[sym_index(D, x, z)][j] * mixed;
+                }
+            });
+        });
+        yr[j] = sum;
+    };
+#pragma omp simd
+    for (int j = 1; j < ml - 1; ++j) node(j, j - 1, j + 1);
+    const int* jm_end = lay.neighbours(D - 1, 0).data();
+    const int* jp_end = lay.neighbours(D - 1, 2).data();
+    node(0, jm_end[0], jp_end[0]);
+    node(ml - 1, jm_end[ml - 1], jp_end[ml - 1]);
+}
+
+template <int D>
+void NewtonOperator<D>::apply(const double* v, double* y) const {
+    const Layout<D>& lay = *layout_;
+    const std::ptrdiff_t nl = std::ptrdiff_t(lay.lines());
+#pragma omp parallel for schedule(static) if (lay.size() > detail::kParallelWork)
+    for (std::ptrdiff_t L = 0; L < nl; ++L) newton_apply_line<D>(lay, std::size_t(L), a_, b_, v, y);
+}
+
+template <int D>
+void MADiscretization<D>::set_base(const Vector& phi_ref) {
+    const std::size_t n = layout_->size();
     if (phi_ref.empty()) {
-        for (auto& b : base_) b.clear();
+        base_grad_.clear();
+        base_hess_.clear();
         return;
     }
     if (phi_ref.size() != n) throw std::invalid_argument("set_base: size does not match the grid");
-    for (auto& b : base_) b.resize(n);
-    grid_derivatives(grid_, phi_ref.data(), base_[0].data(), base_[1].data(), base_[2].data(),
-                     base_[3].data(), base_[4].data());
+    base_grad_.resize(n * D);
+    base_hess_.resize(n * NJ);
+    grid_derivatives(*layout_, phi_ref.data(), base_grad_.data(), base_hess_.data());
 }
 
-double MADiscretization::max_admissible_step(const MAState& st, const double* delta) const {
-    const std::size_t n = grid_.size();
-    std::vector<double> dx(n), dy(n), d11(n), d12(n), d22(n);
-    grid_derivatives(grid_, delta, dx.data(), dy.data(), d11.data(), d12.data(), d22.data());
+template <int D>
+double MADiscretization<D>::max_admissible_step(const MAState<D>& st, const double* delta) const {
+    const std::size_t n = layout_->size();
+    Vector& dh = scratch_hess_;
+    dh.resize(n * NJ);
+    grid_derivatives(*layout_, delta, nullptr, dh.data());
     double amax = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(min : amax) if (n > 65536)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
-        double a = std::numeric_limits<double>::infinity();
-        if (d11[k] < 0.0) a = std::min(a, -st.j11[k] / d11[k]);
-        const double det0 = st.j11[k] * st.j22[k] - st.j12[k] * st.j12[k];
-        const double c1 = st.j11[k] * d22[k] + st.j22[k] * d11[k] - 2.0 * st.j12[k] * d12[k];
-        const double c2 = d11[k] * d22[k] - d12[k] * d12[k];
-        // smallest positive root of det0 + c1 a + c2 a^2 (det0 > 0)
-        if (std::fabs(c2) < 1e-300) {
-            if (c1 < 0.0) a = std::min(a, -det0 / c1);
-        } else {
-            const double disc = c1 * c1 - 4.0 * c2 * det0;
-            if (disc >= 0.0) {
-                const double sq = std::sqrt(disc);
-                const double q = -0.5 * (c1 + (c1 >= 0 ? sq : -sq));
-                const double r1 = q / c2, r2 = q != 0.0 ? det0 / q : -1.0;
-                if (r1 > 0.0) a = std::min(a, r1);
-                if (r2 > 0.0) a = std::min(a, r2);
+#pragma omp parallel for schedule(static) reduction(min : amax) if (n > kPointwiseParallel)
+    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(n); ++kk) {
+        const std::size_t k = std::size_t(kk);
+        const double* J = st.jac.data() + k * NJ;
+        const double* H = dh.data() + k * NJ;
+        // Samuelson's bound: every eigenvalue of the (similar to symmetric) J^-1 dH lies within
+        // sqrt(D - 1) standard deviations of their mean. Only nodes whose bound could set a
+        // smaller step than the best so far need the exact root.
+        double adj[NJ];
+        sym_adjugate<D>(J, adj);
+        const double e1 = sym_dot<D>(adj, H) / st.det[k];  // sum of the eigenvalues
+        // sum of their squares: tr((J^-1 dH)^2) = |J^-1/2 dH J^-1/2|_F^2 = tr(J^-1 dH J^-1 dH)
+        double M[D][D];
+        for (int a = 0; a < D; ++a)
+            for (int b = 0; b < D; ++b) {
+                double v = 0.0;
+                for (int c = 0; c < D; ++c) v += adj[sym_index(D, a, c)] * H[sym_index(D, c, b)];
+                M[a][b] = v / st.det[k];
             }
-        }
-        amax = std::min(amax, a);
+        double sq = 0.0;
+        for (int a = 0; a < D; ++a)
+            for (int b = 0; b < D; ++b) sq += M[a][b] * M[b][a];
+        const double mean = e1 / D, var = std::max(0.0, sq / D - mean * mean);
+        // (the margin covers the rounding of the variance's difference of squares)
+        const double lower = mean - std::sqrt(var * (D - 1)) - 1e-8 * std::sqrt(sq);
+        if (!(lower < 0.0) || -1.0 / lower >= amax) continue;
+        const double mu = sym_min_pencil_eigenvalue<D>(J, st.det[k], H);
+        if (mu < 0.0) amax = std::min(amax, -1.0 / mu);
     }
     return amax;
 }
+
+template class NewtonOperator<2>;
+template class NewtonOperator<3>;
+template struct MAState<2>;
+template struct MAState<3>;
+template class MADiscretization<2>;
+template class MADiscretization<3>;
 
 }  // namespace otmesh

@@ -1,16 +1,15 @@
 #include "otmesh/monge_ampere.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "otmesh/interpolate.hpp"
 #include "otmesh/ma_discretization.hpp"
+#include "otmesh/reduce.hpp"
 #include "otmesh/stencil.hpp"
 
 namespace otmesh {
@@ -27,23 +26,45 @@ std::string to_string(SolveStatus s) {
     return "unknown";
 }
 
-std::vector<Grid> nested_grids(const Grid& grid, const NewtonOptions& opt) {
-    std::vector<Grid> out{grid};
+template <int D>
+std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& opt) {
+    std::vector<Grid<D>> out{grid};
     if (!opt.nested) return out;
     const int floor_cells = std::max(2, opt.coarsest_cells);
     while (true) {
-        const Grid& g = out.back();
-        auto coarser = [&](const Axis& a) {
-            const int cells = a.n - 1;
-            const int half = (cells + 1) / 2;
-            return half >= floor_cells ? a.with_nodes(half + 1) : a;
-        };
-        Grid c(coarser(g.x), coarser(g.y));
-        if (c.x.n == g.x.n && c.y.n == g.y.n) break;
-        out.push_back(c);
+        const Grid<D>& g = out.back();
+        std::array<Axis, D> axes = g.axes;
+        bool changed = false;
+        for (auto& a : axes) {
+            const int half = (a.n - 1 + 1) / 2;
+            if (half >= floor_cells) {
+                a = a.with_nodes(half + 1);
+                changed = true;
+            }
+        }
+        if (!changed) break;
+        out.push_back(Grid<D>(axes));
     }
     std::reverse(out.begin(), out.end());
     return out;
+}
+
+template <int D>
+std::size_t solver_memory_estimate(const Grid<D>& grid, const NewtonOptions& opt) {
+    // bytes per unknown of the finest grid, counted from the data structures: two Newton states
+    // (nodes, packed J, det, rho, grad rho, F), the split's base derivatives, the linearisation's
+    // stencil, its Galerkin hierarchy (3^D slots on a grid 2^-D as large, summed) and multigrid
+    // work vectors, the FGMRES basis (restart + 1 vectors V and restart vectors Z), and a dozen
+    // grid vectors of the Newton step (phi, delta, trial, right side, derivatives of delta).
+    const double nj = D * (D + 1) / 2.0;
+    const double state = 2.0 * (D + nj + 1 + 1 + D + 1);
+    const double base = D + nj;
+    const double edges = D == 2 ? 9.0 : 19.0;
+    const double coarse = pow3(D) / (std::pow(2.0, D) - 1.0) + 3.0;
+    const double krylov = 2.0 * opt.krylov.restart + 1.0;
+    const double misc = 12.0 + D + nj;
+    const double per_node = 8.0 * (state + base + edges + coarse + krylov + misc);
+    return std::size_t(per_node * double(grid.size())) + (std::size_t(64) << 20);
 }
 
 namespace {
@@ -54,25 +75,28 @@ using Clock = std::chrono::steady_clock;
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
 
-double max_abs(const std::vector<double>& v) {
-    double m = 0.0;
-    for (double a : v) m = std::max(m, std::fabs(a));
-    return m;
+double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
+
+double norm2(const Vector& v) {
+    const double* p = v.data();
+    return std::sqrt(blocked_sum(v.size(), [&](std::size_t k) { return p[k] * p[k]; }));
 }
 
-double norm2(const std::vector<double>& v) {
-    double s = 0.0;
-    for (double a : v) s += a * a;
-    return std::sqrt(s);
+/// y[k] = f(k) for k < n, threaded.
+template <class F>
+void parallel_set(std::size_t n, double* y, F&& f) {
+#pragma omp parallel for schedule(static) if (n > 65536)
+    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) y[k] = f(std::size_t(k));
 }
 
 /// Newton's method with line search on one grid, for one strength t.
+template <int D>
 class LevelSolver {
 public:
-    LevelSolver(const Grid& g, const Density& rho, const NewtonOptions& opt, int level, int nlevels,
+    LevelSolver(const Grid<D>& g, const Density& rho, const NewtonOptions& opt, int level, int nlevels,
                 const NewtonCallback& cb)
-        : g_(g), disc_(g, rho), opt_(opt), level_(level), nlevels_(nlevels), cb_(cb),
-          w_(g.weights()), area_(g.area()), L_(g) {}
+        : g_(g), disc_(g, rho), opt_(opt), level_(level), nlevels_(nlevels), cb_(cb), w_(g.weights()),
+          volume_(g.volume()) {}
 
     struct Outcome {
         SolveStatus status = SolveStatus::MaxIterations;
@@ -82,8 +106,8 @@ public:
 
     /// Newton from (phi, s) at strength t to max |F| <= tol within maxit steps. On return
     /// (phi, s) hold the last accepted iterate.
-    Outcome newton(std::vector<double>& phi, double& s, double t, double tol, int maxit,
-                   std::vector<double>* history) {
+    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit,
+                   Vector* history) {
         Outcome out;
         disc_.evaluate(phi.data(), true, st_);
         if (!st_.admissible) {
@@ -93,8 +117,8 @@ public:
         }
         disc_.residual(t, s, st_);
         const std::size_t n = g_.size();
-        Eigen::VectorXd rhs(Eigen::Index(n + 1)), z(Eigen::Index(n + 1));
-        std::vector<double> trial_phi(n), delta(n);
+        Vector rhs(n + 1), z(n + 1);
+        Vector trial_phi(n), delta(n);
         double fprev = INFINITY;
         for (int it = 0;; ++it) {
             const double fmax = max_abs(st_.F), f2 = norm2(st_.F);
@@ -110,59 +134,55 @@ public:
                 return out;
             }
             // --- Newton direction from the bordered system [L -1; w^T/|W| 0] (delta, sigma) = (-F, 0)
-            disc_.linearize(st_, t, L_);
-            Multigrid mg(L_, opt_.multigrid);
-            for (std::size_t k = 0; k < n; ++k) rhs[Eigen::Index(k)] = -st_.F[k];
-            rhs[Eigen::Index(n)] = 0.0;
-            z.setZero();
+            disc_.linearize(st_, t, op_, L_);
+            if (mg_)
+                mg_->compute(L_);
+            else
+                mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
+            Multigrid<D, float>& mg = *mg_;
+            parallel_set(n, rhs.data(), [&](std::size_t k) { return -st_.F[k]; });
+            rhs[n] = 0.0;
+            std::fill(z.begin(), z.end(), 0.0);
             const std::ptrdiff_t nn = std::ptrdiff_t(n);
             const double* w = w_.data();
-            auto A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& y) {
-                L_.apply(v.data(), y.data());
-                const double sigma = v[Eigen::Index(n)];
-                double m = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : m) if (nn > 32768)
-                for (std::ptrdiff_t k = 0; k < nn; ++k) {
-                    y[k] -= sigma;
-                    m += w[k] * v[k];
-                }
-                y[Eigen::Index(n)] = m / area_;
+            const double vol = volume_;
+            auto A = [&](const double* v, double* y) {
+                op_.apply(v, y);
+                const double sigma = v[n];
+#pragma omp parallel for schedule(static) if (nn > 32768)
+                for (std::ptrdiff_t k = 0; k < nn; ++k) y[k] -= sigma;
+                y[n] = blocked_sum(n, [&](std::size_t k) { return w[k] * v[k]; }) / vol;
             };
             // w (trapezoid weights) is the left null vector of L where L is in divergence form
             // (exactly so at the continuous solution), so it fixes sigma; multigrid does the rest.
             r0_.resize(n);
-            auto M = [&](const Eigen::VectorXd& r, Eigen::VectorXd& y) {
-                double wr = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : wr) if (nn > 32768)
-                for (std::ptrdiff_t k = 0; k < nn; ++k) wr += w[k] * r[k];
-                const double sigma = -wr / area_;
+            auto M = [&](const double* r, double* y) {
+                const double sigma = -blocked_sum(n, [&](std::size_t k) { return w[k] * r[k]; }) / vol;
 #pragma omp parallel for schedule(static) if (nn > 32768)
                 for (std::ptrdiff_t k = 0; k < nn; ++k) r0_[std::size_t(k)] = r[k] + sigma;
-                mg.precondition(r0_.data(), y.data());
-                double m = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : m) if (nn > 32768)
-                for (std::ptrdiff_t k = 0; k < nn; ++k) m += w[k] * y[k];
-                const double shift = r[Eigen::Index(n)] - m / area_;
+                mg.precondition(r0_.data(), y);
+                const double shift = r[n] - blocked_sum(n, [&](std::size_t k) { return w[k] * y[k]; }) / vol;
 #pragma omp parallel for schedule(static) if (nn > 32768)
                 for (std::ptrdiff_t k = 0; k < nn; ++k) y[k] += shift;
-                y[Eigen::Index(n)] = sigma;
+                y[n] = sigma;
             };
             // inexact Newton: relative tolerance ~ |F| (quadratic convergence), never tighter
             // than needed to reach tol, never looser than forcing_max.
             double eta = std::min(opt_.forcing_max, fmax);
             eta = std::max(eta, 0.1 * tol / fmax);
             eta = std::min(eta, opt_.forcing_max);
-            const KrylovResult kr = fgmres(A, M, rhs, z, eta, opt_.krylov);
+            const KrylovResult kr = fgmres(A, M, rhs, z, eta, opt_.krylov, krylov_work_);
             krylov_ += kr.iterations;
-            for (std::size_t k = 0; k < n; ++k) delta[k] = z[Eigen::Index(k)];
-            const double dsigma = z[Eigen::Index(n)];
+            parallel_set(n, delta.data(), [&](std::size_t k) { return z[k]; });
+            const double dsigma = z[n];
             // --- line search: admissible (untangled) and sufficient decrease of ||F||_2
             const double amax = disc_.max_admissible_step(st_, delta.data());
             double alpha = amax > 1.0 ? 1.0 : 0.9 * amax;
             bool accepted = false;
             while (alpha >= opt_.min_step) {
 #pragma omp parallel for schedule(static) if (nn > 32768)
-                for (std::ptrdiff_t k = 0; k < nn; ++k) trial_phi[std::size_t(k)] = phi[std::size_t(k)] + alpha * delta[std::size_t(k)];
+                for (std::ptrdiff_t k = 0; k < nn; ++k)
+                    trial_phi[std::size_t(k)] = phi[std::size_t(k)] + alpha * delta[std::size_t(k)];
                 disc_.evaluate(trial_phi.data(), true, trial_);
                 if (trial_.admissible) {
                     disc_.residual(t, s + alpha * dsigma, trial_);
@@ -175,22 +195,19 @@ public:
             }
             ++out.iterations;
             if (!accepted) {
-                out.status = fmax < kNearSolution ? SolveStatus::Stagnated
-                                                  : SolveStatus::LineSearchFailed;
+                out.status = fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed;
                 return out;
             }
             // pin the additive constant: weighted mean of phi is zero (F does not see it)
-            double mean = 0.0;
-            for (std::size_t k = 0; k < n; ++k) mean += w_[k] * trial_phi[k];
-            mean /= area_;
-            for (std::size_t k = 0; k < n; ++k) phi[k] = trial_phi[k] - mean;
+            const double mean = blocked_sum(n, [&](std::size_t k) { return w_[k] * trial_phi[k]; }) / volume_;
+            parallel_set(n, phi.data(), [&](std::size_t k) { return trial_phi[k] - mean; });
             s += alpha * dsigma;
             std::swap(st_, trial_);
             // near the solution each step must at least halve max |F|; twice failing to is
             // rounding error, not a hard problem
             const double fnew = max_abs(st_.F);
-            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution &&
-                fmax > 0.5 * fprev && fnew > tol) {
+            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution && fmax > 0.5 * fprev &&
+                fnew > tol) {
                 out.residual = fnew;
                 if (history) history->push_back(fnew);
                 out.status = SolveStatus::Stagnated;
@@ -203,10 +220,10 @@ public:
     /// Scale phi towards the identity (phi -> beta phi, beta in (0, 1]) until the map is
     /// admissible: I + beta H is positive definite for all beta below the first crossing, so
     /// start at 0.9 of it and halve while cells still fold.
-    void make_admissible(std::vector<double>& phi) {
+    void make_admissible(Vector& phi) {
         disc_.evaluate(phi.data(), false, st_);
         if (st_.admissible) return;
-        std::vector<double> zero(phi.size(), 0.0), trial(phi.size());
+        Vector zero = filled(phi.size(), 0.0), trial(phi.size());
         disc_.evaluate(zero.data(), false, st_);
         double beta = std::min(1.0, 0.9 * disc_.max_admissible_step(st_, phi.data()));
         for (int k = 0; k < 60; ++k, beta *= 0.5) {
@@ -218,79 +235,82 @@ public:
     }
 
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
-    void set_base(const std::vector<double>& phi) { disc_.set_base(phi); }
+    void set_base(const Vector& phi) { disc_.set_base(phi); }
 
     int krylov_iterations() const { return krylov_; }
-    const MAState& state() const { return st_; }
-    const MADiscretization& discretization() const { return disc_; }
+    const MAState<D>& state() const { return st_; }
+    const MADiscretization<D>& discretization() const { return disc_; }
 
     /// Initial s for phi = 0: log of the weighted mean of rho at the grid nodes.
-    double initial_s(const std::vector<double>& phi) {
+    double initial_s(const Vector& phi) {
         disc_.evaluate(phi.data(), false, st_);
         if (!st_.admissible) return 0.0;
         double m = 0.0;
         for (std::size_t k = 0; k < g_.size(); ++k) m += w_[k] * st_.rho[k];
-        return std::log(m / area_);
+        return std::log(m / volume_);
     }
 
 private:
-    Grid g_;
-    MADiscretization disc_;
+    Grid<D> g_;
+    MADiscretization<D> disc_;
     const NewtonOptions& opt_;
     int level_, nlevels_;
     const NewtonCallback& cb_;
-    std::vector<double> w_;
-    double area_;
-    Stencil9 L_;
-    MAState st_, trial_;
-    std::vector<double> r0_;
+    Vector w_;
+    double volume_;
+    NewtonOperator<D> op_;                     ///< the Newton operator, applied by FGMRES.
+    Stencil<D, float> L_;                      ///< the same operator for the preconditioner.
+    std::unique_ptr<Multigrid<D, float>> mg_;  ///< the preconditioner's hierarchy, recomputed each step.
+    KrylovWorkspace krylov_work_;
+    MAState<D> st_, trial_;
+    Vector r0_;
     int krylov_ = 0;
 };
 
 }  // namespace
 
-MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
-                                     const NewtonOptions& opt, const NewtonCallback& cb) {
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                        const NewtonCallback& cb) {
     if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 ||
         opt.continuation_newton < 1 || !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) ||
         !(opt.forcing_max < 1.0))
         throw std::invalid_argument("Newton options out of range");
-    const std::vector<Grid> grids = nested_grids(grid, opt);
+    require_dimension(rho, D);
+    const std::vector<Grid<D>> grids = nested_grids(grid, opt);
     const int nl = int(grids.size());
-    MongeAmpereResult res;
+    MongeAmpereResult<D> res;
     res.grid = grid;
-    std::vector<double> phi;
+    Vector phi;
     double s = 0.0;
     bool have_guess = false;
     for (int l = 0; l < nl; ++l) {
         const auto t0 = Clock::now();
-        const Grid& g = grids[std::size_t(l)];
+        const Grid<D>& g = grids[std::size_t(l)];
         const bool finest = l == nl - 1;
         const double tol = finest ? opt.rtol : std::max(opt.rtol, opt.coarse_rtol);
-        LevelSolver solver(g, rho, opt, l, nl, cb);
+        LevelSolver<D> solver(g, rho, opt, l, nl, cb);
         LevelReport rep;
-        rep.nx = g.x.n;
-        rep.ny = g.y.n;
-        std::vector<double>* hist = finest ? &res.history : nullptr;
-        LevelSolver::Outcome o;
-        std::vector<double> base;  // phi = base + (Newton's unknown)
+        for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
+        Vector* hist = finest ? &res.history : nullptr;
+        typename LevelSolver<D>::Outcome o;
+        Vector base;  // phi = base + (Newton's unknown)
         if (have_guess) {
             phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
             solver.make_admissible(phi);
             base = phi;
             solver.set_base(base);
-            phi.assign(g.size(), 0.0);
+            phi = filled(g.size(), 0.0);
             o = solver.newton(phi, s, 1.0, tol, opt.max_iterations, hist);
         } else {
-            phi.assign(g.size(), 0.0);
+            phi = filled(g.size(), 0.0);
             s = solver.initial_s(phi);
             o = solver.newton(phi, s, 1.0, tol, std::min(opt.max_iterations, 2 * opt.continuation_newton), hist);
         }
         rep.newton_iterations += o.iterations;
-        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-            opt.max_continuation_steps > 0) {
+        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated && opt.max_continuation_steps > 0) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0)
-            std::vector<double> cphi(g.size(), 0.0), save;
+            Vector cphi = filled(g.size(), 0.0), save;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s;
             solver.set_base({});
             int steps = 0;
@@ -336,17 +356,20 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         res.krylov_iterations += rep.krylov_iterations;
         // the final state, evaluated with the split phi = base + psi (before they are summed)
-        MAState final_state;
+        MAState<D> final_state;
         solver.discretization().evaluate(phi.data(), false, final_state);
         double rounding = 0.0;
         {
             // eps |psi| / h^2 from the stored unknown, eps |grad phi| / h from the nested
             // differences of the fixed part
-            double pmax = 0.0, gmax = 1.0;
+            double pmax = 0.0, gmax = 1.0, inv_h2 = 0.0, inv_h = 0.0;
             for (double v : phi) pmax = std::max(pmax, std::fabs(v));
-            const double hx = g.x.h(), hy = g.y.h();
-            rounding = 8.0 * 2.2e-16 *
-                       (pmax * (1.0 / (hx * hx) + 1.0 / (hy * hy)) + gmax * (1.0 / hx + 1.0 / hy));
+            for (int a = 0; a < D; ++a) {
+                const double h = g.axis(a).h();
+                inv_h2 += 1.0 / (h * h);
+                inv_h += 1.0 / h;
+            }
+            rounding = 8.0 * 2.2e-16 * (pmax * inv_h2 + gmax * inv_h);
         }
         if (!base.empty())
             for (std::size_t k = 0; k < phi.size(); ++k) phi[k] += base[k];
@@ -362,11 +385,11 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
         if (finest) {
             res.status = o.status;
             res.iterations = rep.newton_iterations;
-            const MAState& st = final_state;
+            const MAState<D>& st = final_state;
             res.min_det = st.min_det;
-            res.min_cell_area = st.min_cell_area;
+            res.min_corner_jacobian = st.min_corner;
             if (st.admissible) {
-                MAState tmp = st;
+                MAState<D> tmp = st;
                 solver.discretization().residual(1.0, s, tmp);
                 res.residual = max_abs(tmp.F);
             } else {
@@ -379,18 +402,27 @@ MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
     res.log_theta_h = s;
     std::ostringstream msg;
     if (res.status == SolveStatus::Converged) {
-        msg << "converged: max|F| = " << res.residual << " <= rtol = " << opt.rtol << " after "
-            << res.iterations << " Newton steps on the finest grid";
-    } else {
-        msg << "not converged (" << to_string(res.status) << "): max|F| = " << res.residual
-            << " > rtol = " << opt.rtol << " after " << res.iterations
+        msg << "converged: max|F| = " << res.residual << " <= rtol = " << opt.rtol << " after " << res.iterations
             << " Newton steps on the finest grid";
+    } else {
+        msg << "not converged (" << to_string(res.status) << "): max|F| = " << res.residual << " > rtol = " << opt.rtol
+            << " after " << res.iterations << " Newton steps on the finest grid";
         if (res.status == SolveStatus::Stagnated)
-            msg << "; the residual is at the rounding level of this grid (about "
-                << res.rounding_level << "): ask for rtol above it";
+            msg << "; the residual is at the rounding level of this grid (about " << res.rounding_level
+                << "): ask for rtol above it";
     }
     res.message = msg.str();
     return res;
 }
+
+#define OTMESH_SOLVER(D)                                                                                   \
+    template struct MongeAmpereResult<D>;                                                                  \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&, \
+                                                        const NewtonCallback&);                            \
+    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                   \
+    template std::size_t solver_memory_estimate<D>(const Grid<D>&, const NewtonOptions&);
+OTMESH_SOLVER(2)
+OTMESH_SOLVER(3)
+#undef OTMESH_SOLVER
 
 }  // namespace otmesh

@@ -1,10 +1,10 @@
 """otmesh: r-adaptive meshes by optimal transport.
 
-Given a density (monitor function) rho > 0 on a rectangle, :func:`solve` computes the mesh that
-equidistributes rho while staying as close as possible to the uniform grid: the image of the grid
-under x = grad P, where P solves the Monge-Ampere equation rho(grad P) det Hess P = theta
+Given a density (monitor function) rho > 0 on a rectangle or a box, :func:`solve` computes the
+mesh that equidistributes rho while staying as close as possible to the uniform grid: the image of
+the grid under x = grad P, where P solves the Monge-Ampere equation rho(grad P) det Hess P = theta
 (Budd, Russell & Walsh, *The Geometry of r-Adaptive Meshes Generated Using Optimal Transport
-Methods*).
+Methods*), in 2-D and 3-D.
 
 Examples
 --------
@@ -26,7 +26,8 @@ from . import densities  # noqa: E402
 from . import analysis, conservation, exact, io, moving, plotting, prediction  # noqa: E402
 from .analysis import jacobian, skewness
 from .errors import ConvergenceError, MovingMeshError
-from .solver import MeshResult, solve
+from .mesh import Mesh, MeshResult, SolveReport
+from .solver import solve
 
 __version__ = "0.1.0"
 
@@ -40,7 +41,9 @@ __all__ = [
     "prediction",
     "ConvergenceError",
     "MovingMeshError",
+    "Mesh",
     "MeshResult",
+    "SolveReport",
     "densities",
     "jacobian",
     "skewness",

@@ -1,16 +1,23 @@
-"""The geometry of a mesh from the Jacobian J of its map (sections 2 and 5 of the paper).
+"""The geometry of a mesh from the Jacobian J of its map (sections 2 and 5 of the paper), in 2-D
+and 3-D.
 
-Every function takes a :class:`~otmesh.MeshResult` or, for the node quantities, a Jacobian array
-of shape (..., 2, 2) (for instance the exact J of :mod:`otmesh.exact`), and works on whole arrays.
+Every function takes a :class:`~otmesh.Mesh` (what :func:`otmesh.solve` and PMA return) or, for
+the node quantities, a Jacobian array of shape (..., d, d) (for instance the exact J of
+:mod:`otmesh.exact`), and works on whole arrays.
 
-- size, shape and orientation: :func:`singular_values` (sigma1 >= sigma2 and the left singular
-  vectors u1, u2: the axes of the circumscribed ellipse; for the symmetric J of optimal transport
-  they are J's eigenpairs);
-- :func:`metric_tensor` M = theta J^-T J^-1 (`eqal1` scaled as in `cbjac2`), :func:`skewness` Q_s
-  (`qske`), :func:`alignment` Q_a of J against any metric (`eqal3`),
-  :func:`equidistribution_error` rho J / theta - 1 (`eqal2`);
-- per cell: :func:`cell_areas` (signed), :func:`min_angles`, :func:`aspect_ratios`;
+- size, shape and orientation: :func:`singular_values` (sigma1 >= sigma2 [>= sigma3] and the left
+  singular vectors: the axes of the circumscribed ellipse / ellipsoid; for the symmetric J of
+  optimal transport they are J's eigenpairs);
+- :func:`metric_tensor` M = theta^(2/d) J^-T J^-1 (`eqal1` scaled as in `cbjac2`; det M = rho^2 in
+  every dimension), :func:`skewness` Q_s, :func:`alignment` Q_a of J against any metric (`eqal3`),
+  :func:`equidistribution_error` rho det J / theta - 1 (`eqal2`);
+- per cell: :func:`cell_areas` (signed areas / volumes), :func:`corner_jacobians` (validity),
+  :func:`min_angles`, :func:`aspect_ratios`;
 - :func:`summary`: min / max / mean of each and the worst cells.
+
+Q_s generalises `qske` to d dimensions as the ratio of the arithmetic to the geometric mean of
+the squared singular values, Q_s = (tr(J^T J) / d) / det(J^T J)^(1/d) >= 1, with equality only
+where the mesh is locally isotropic; in 2-D it is (sigma1/sigma2 + sigma2/sigma1) / 2.
 
 Where det J <= 0 (a tangled node) the quantities that divide by det J are NaN and a
 :class:`TangledMeshWarning` says how many and where; nothing divides by zero.
@@ -19,7 +26,6 @@ Where det J <= 0 (a tangled node) the quantities that divide by det J are NaN an
 from __future__ import annotations
 
 import warnings
-from typing import NamedTuple
 
 import numpy as np
 
@@ -33,6 +39,7 @@ __all__ = [
     "alignment",
     "equidistribution_error",
     "cell_areas",
+    "corner_jacobians",
     "min_angles",
     "aspect_ratios",
     "summary",
@@ -40,51 +47,80 @@ __all__ = [
 
 
 class TangledMeshWarning(RuntimeWarning):
-    """The mesh has nodes with det J <= 0 or cells with non-positive area."""
+    """The mesh has nodes with det J <= 0 or cells with a non-positive corner Jacobian."""
 
 
-class Axes(NamedTuple):
-    """Singular values sigma1 >= sigma2 (...,) and left singular vectors u1, u2 (..., 2)."""
+class Axes:
+    """Singular values and left singular vectors of J at every node.
 
-    sigma1: np.ndarray
-    sigma2: np.ndarray
-    u1: np.ndarray
-    u2: np.ndarray
+    Attributes
+    ----------
+    sigma : numpy.ndarray, (..., d)
+        sigma1 >= sigma2 [>= sigma3] >= 0.
+    u : numpy.ndarray, (..., d, d)
+        Column k is the unit left singular vector of sigma_(k+1).
+    sigma1, sigma2, sigma3, u1, u2, u3 : numpy.ndarray
+        The same one at a time (u_k of shape (..., d)); sigma3 and u3 in 3-D only.
+    """
+
+    def __init__(self, sigma: np.ndarray, u: np.ndarray):
+        self.sigma = sigma
+        self.u = u
+
+    def __getattr__(self, name):
+        if len(name) == 6 and name.startswith("sigma") and name[5].isdigit():
+            k = int(name[5]) - 1
+            if 0 <= k < self.sigma.shape[-1]:
+                return self.sigma[..., k]
+        if len(name) == 2 and name[0] == "u" and name[1].isdigit():
+            k = int(name[1]) - 1
+            if 0 <= k < self.sigma.shape[-1]:
+                return self.u[..., :, k]
+        raise AttributeError(name)
+
+    def __iter__(self):
+        d = self.sigma.shape[-1]
+        return iter([self.sigma[..., k] for k in range(d)] + [self.u[..., :, k] for k in range(d)])
 
 
 def _is_result(obj) -> bool:
-    return hasattr(obj, "_j") and hasattr(obj, "x") and hasattr(obj, "density")
+    return hasattr(obj, "nodes") and hasattr(obj, "density") and hasattr(obj, "jacobian")
 
 
 def jacobian(m) -> np.ndarray:
-    """The Jacobian J = I + Hess_h phi of the map at every node, shape (nx, ny, 2, 2).
+    """The Jacobian J = I + Hess_h phi of the map at every node, shape (*shape, d, d).
 
-    J[i, j] = [[x_xi, x_eta], [y_xi, y_eta]] at node (i, j), from the same second-order finite
-    differences the solver uses. For an optimal-transport map J is symmetric (it is the Hessian
-    of the convex potential P).
+    J[i, j] = [[x_xi, x_eta], [y_xi, y_eta]] at node (i, j) (3-D likewise), from the same
+    second-order finite differences the solver uses. For an optimal-transport map J is symmetric
+    (it is the Hessian of the convex potential P).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.constant(), n=5)
+    >>> jacobian(m).shape
+    (5, 5, 2, 2)
     """
     if not _is_result(m):
-        raise TypeError(f"expected an otmesh MeshResult, got {type(m).__name__}")
-    j11, j12, j22 = m._j
-    J = np.empty(j11.shape + (2, 2))
-    J[..., 0, 0] = j11
-    J[..., 0, 1] = j12
-    J[..., 1, 0] = j12
-    J[..., 1, 1] = j22
-    return J
+        raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
+    return m.jacobian
 
 
 def _J(obj) -> np.ndarray:
     if _is_result(obj):
         return jacobian(obj)
     J = np.asarray(obj, dtype=np.float64)
-    if J.ndim < 2 or J.shape[-2:] != (2, 2):
-        raise ValueError(f"expected a MeshResult or a Jacobian array of shape (..., 2, 2), got shape {J.shape}")
+    if J.ndim < 2 or J.shape[-1] != J.shape[-2] or J.shape[-1] not in (2, 3):
+        raise ValueError(
+            f"expected a Mesh or a Jacobian array of shape (..., 2, 2) or (..., 3, 3), got shape {J.shape}"
+        )
     return J
 
 
 def _det(J):
-    return J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]
+    if J.shape[-1] == 2:
+        return J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]
+    return np.linalg.det(J)
 
 
 def _warn_tangled(bad: np.ndarray, what: str) -> None:
@@ -99,18 +135,20 @@ def _warn_tangled(bad: np.ndarray, what: str) -> None:
 
 
 def singular_values(m) -> Axes:
-    """Singular values and left singular vectors of J at every node (closed-form 2 x 2 SVD).
+    """Singular values and left singular vectors of J at every node.
 
     Parameters
     ----------
-    m : MeshResult or array (..., 2, 2)
+    m : Mesh or array (..., d, d)
 
     Returns
     -------
     Axes
-        sigma1 >= sigma2 >= 0, and u1, u2 (unit, orthogonal): the circumscribed ellipse of the
-        image of a small circle of radius h has semi-axes sigma_i h along u_i. For symmetric
-        positive definite J these are its eigenvalues and eigenvectors.
+        sigma1 >= sigma2 [>= sigma3] >= 0 and the unit, orthogonal u1, u2 [, u3]: the
+        circumscribed ellipse (ellipsoid) of the image of a small circle (sphere) of radius h has
+        semi-axes sigma_i h along u_i. For symmetric positive definite J these are its
+        eigenvalues and eigenvectors. 2-D uses the closed form; 3-D ``numpy.linalg.eigh``
+        (symmetric J) or ``svd``.
 
     Examples
     --------
@@ -118,8 +156,19 @@ def singular_values(m) -> Axes:
     >>> ax = singular_values(np.array([[2.0, 0.0], [0.0, 0.5]]))
     >>> float(ax.sigma1), float(ax.sigma2)
     (2.0, 0.5)
+    >>> np.round(singular_values(np.diag([1.0, 3.0, 2.0])).sigma, 12).tolist()
+    [3.0, 2.0, 1.0]
     """
     J = _J(m)
+    if J.shape[-1] == 3:
+        if np.array_equal(J, np.swapaxes(J, -1, -2)):
+            lam, vec = np.linalg.eigh(J)
+            order = np.argsort(-np.abs(lam), axis=-1)
+            sigma = np.take_along_axis(np.abs(lam), order, axis=-1)
+            u = np.take_along_axis(vec, order[..., None, :], axis=-1)
+            return Axes(sigma, u)
+        U, s, _ = np.linalg.svd(J)
+        return Axes(s, U)
     a, b, c, d = J[..., 0, 0], J[..., 0, 1], J[..., 1, 0], J[..., 1, 1]
     if np.array_equal(b, c):
         return _symmetric_axes(a, b, d)
@@ -131,7 +180,7 @@ def singular_values(m) -> Axes:
     t = 0.5 * (np.arctan2(G, F) + np.arctan2(H, E))
     u1 = np.stack([np.cos(t), np.sin(t)], axis=-1)
     u2 = np.stack([-np.sin(t), np.cos(t)], axis=-1)
-    return Axes(s1, s2, u1, u2)
+    return Axes(np.stack([s1, s2], axis=-1), np.stack([u1, u2], axis=-1))
 
 
 def _symmetric_axes(a, b, c) -> Axes:
@@ -151,106 +200,199 @@ def _symmetric_axes(a, b, c) -> Axes:
     s1, s2 = np.where(swap, np.abs(l2), np.abs(l1)), np.where(swap, np.abs(l1), np.abs(l2))
     if swap.any():
         u1, u2 = np.where(swap[..., None], u2, u1), np.where(swap[..., None], u1, u2)
-    return Axes(s1, s2, u1, u2)
+    return Axes(np.stack([s1, s2], axis=-1), np.stack([u1, u2], axis=-1))
 
 
 def metric_tensor(m, theta=None) -> np.ndarray:
-    """M = theta J^-T J^-1 (`eqal1` scaled as in `cbjac2`): the metric the mesh is M-uniform for.
+    """M = theta^(2/d) J^-T J^-1 (`eqal1` scaled as in `cbjac2`): the metric the mesh is M-uniform for.
 
-    Its eigenvectors are J's singular vectors and its eigenvalues theta / sigma_i^2; det M = rho^2
-    for an exact optimal-transport map. ``theta`` defaults to the result's theta (needed when a
-    bare Jacobian is passed). Shape (..., 2, 2); NaN where det J <= 0.
+    Its eigenvectors are J's singular vectors and its eigenvalues theta^(2/d) / sigma_i^2; since
+    rho det J = theta, det M = rho^2 in every dimension for an exact optimal-transport map.
+    ``theta`` defaults to the mesh's theta (needed when a bare Jacobian is passed). Shape
+    (..., d, d); NaN where det J <= 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> M = metric_tensor(np.diag([2.0, 0.5])[None], theta=1.0)
+    >>> np.round(M[0], 12).tolist()
+    [[0.25, 0.0], [0.0, 4.0]]
     """
     J = _J(m)
     if theta is None:
         if not _is_result(m):
             raise ValueError("metric_tensor of a bare Jacobian needs theta=")
         theta = m.theta
+    d = J.shape[-1]
     det = _det(J)
     bad = ~(det > 0)
     _warn_tangled(bad, "nodes")
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv = np.empty_like(J)
-        inv[..., 0, 0] = J[..., 1, 1] / det
-        inv[..., 0, 1] = -J[..., 0, 1] / det
-        inv[..., 1, 0] = -J[..., 1, 0] / det
-        inv[..., 1, 1] = J[..., 0, 0] / det
-    M = float(theta) * np.swapaxes(inv, -1, -2) @ inv
+    safe = np.where(bad[..., None, None], np.eye(d), J)
+    inv = np.linalg.inv(safe)
+    M = float(theta) ** (2.0 / d) * np.swapaxes(inv, -1, -2) @ inv
     M[bad] = np.nan
     return M
 
 
-def _qa(A) -> np.ndarray:
-    """tr(A) / (2 sqrt(det A)) for symmetric positive A = J^T M J; NaN where det A <= 0."""
+def _mean_ratio(A) -> np.ndarray:
+    """(tr(A) / d) / det(A)^(1/d) for symmetric positive A; NaN where det A <= 0."""
+    d = A.shape[-1]
     det = _det(A)
     with np.errstate(divide="ignore", invalid="ignore"):
-        q = (A[..., 0, 0] + A[..., 1, 1]) / (2.0 * np.sqrt(det))
+        q = np.trace(A, axis1=-2, axis2=-1) / d / np.abs(det) ** (1.0 / d)
     return np.where(det > 0, q, np.nan)
 
 
 def skewness(m) -> np.ndarray:
-    """Q_s = tr(J^T J) / (2 det(J^T J)^(1/2)) = (sigma1/sigma2 + sigma2/sigma1)/2 >= 1 (`qske`).
+    """Q_s = (tr(J^T J) / d) / det(J^T J)^(1/d) >= 1 at every node (`qske` in 2-D).
 
-    Q_s = 1 where the mesh is locally isotropic. NaN (with a warning) where det J <= 0.
+    The ratio of the arithmetic to the geometric mean of the squared singular values: 1 where
+    the mesh is locally isotropic; in 2-D (sigma1/sigma2 + sigma2/sigma1)/2. NaN (with a warning)
+    where det J <= 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> float(skewness(np.diag([2.0, 0.5])))
+    2.125
+    >>> float(skewness(np.eye(3)))
+    1.0
     """
     J = _J(m)
+    d = J.shape[-1]
     det = _det(J)
     _warn_tangled(~(det > 0), "nodes")
     num = np.sum(J * J, axis=(-2, -1))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(det > 0, num / (2.0 * np.abs(det)), np.nan)
+        return np.where(det > 0, num / d / np.abs(det) ** (2.0 / d), np.nan)
 
 
 def alignment(m, M) -> np.ndarray:
-    """Q_a = tr(J^T M J) / (2 det(J^T M J)^(1/2)) (`eqal3`): 1 where the mesh is aligned to M.
+    """Q_a = (tr(J^T M J) / d) / det(J^T M J)^(1/d) (`eqal3`): 1 where the mesh is aligned to M.
 
     Parameters
     ----------
-    m : MeshResult or array (..., 2, 2)
-    M : array (2, 2) or (..., 2, 2), or callable M(x, y) -> (..., 2, 2) (MeshResult only)
+    m : Mesh or array (..., d, d)
+    M : array (d, d) or (..., d, d), or callable M(x, y[, z]) -> (..., d, d) (Mesh only)
         A symmetric positive definite metric, e.g. the mesh's own :func:`metric_tensor`
         (which gives Q_a = 1) or one of `eqal5`, `eqal6`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> J = np.diag([2.0, 0.5])
+    >>> round(float(alignment(J, np.diag([0.25, 4.0]))), 12)
+    1.0
     """
     J = _J(m)
+    d = J.shape[-1]
     if callable(M):
         if not _is_result(m):
-            raise ValueError("a callable M(x, y) needs a MeshResult (to know the physical nodes)")
-        M = M(m.x, m.y)
+            raise ValueError("a callable M(x, y) needs a Mesh (to know the physical nodes)")
+        M = M(*m.nodes)
     M = np.asarray(M, dtype=np.float64)
-    if M.shape[-2:] != (2, 2):
-        raise ValueError(f"M must have shape (..., 2, 2), got {M.shape}")
+    if M.shape[-2:] != (d, d):
+        raise ValueError(f"M must have shape (..., {d}, {d}), got {M.shape}")
     try:
         A = np.swapaxes(J, -1, -2) @ M @ J
     except ValueError:
         raise ValueError(f"M of shape {M.shape} does not match the Jacobians of shape {J.shape}") from None
-    return _qa(A)
+    return _mean_ratio(A)
 
 
 def equidistribution_error(m) -> np.ndarray:
     """rho(x) det J / theta - 1 at every node (`eqal2`), with theta the continuous `thetadef`.
 
     Zero for an exact optimal-transport map; O(h^2) for a converged solve.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.constant(2.0), n=9)
+    >>> float(abs(equidistribution_error(m)).max()) < 1e-12
+    True
     """
     if not _is_result(m):
-        raise TypeError(f"expected an otmesh MeshResult, got {type(m).__name__}")
+        raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
     det = _det(jacobian(m))
-    return m.density(m.x, m.y) * det / m.theta - 1.0
+    return m.density(*m.nodes) * det / m.theta - 1.0
+
+
+def _nodes(m) -> tuple:
+    if _is_result(m):
+        return tuple(m.nodes)
+    try:
+        arrays = tuple(np.asarray(c, dtype=np.float64) for c in m)
+    except TypeError:
+        raise TypeError("expected a Mesh, a MeshResult or a pair of node arrays (x, y) (a triple (x, y, z) in 3-D)") from None
+    d = len(arrays)
+    if d not in (2, 3) or any(a.shape != arrays[0].shape for a in arrays) or arrays[0].ndim != d or min(arrays[0].shape) < 2:
+        raise ValueError(
+            "node arrays must be (x, y) of shape (nx, ny) or (x, y, z) of shape (nx, ny, nz), "
+            f"at least 2 nodes per axis; got shapes {[a.shape for a in arrays]}"
+        )
+    return arrays
 
 
 def _xy(m):
+    """The 2-D node arrays (x, y) of a mesh or a pair of arrays (checked)."""
+    nodes = _nodes(m)
+    if len(nodes) != 2:
+        raise ValueError("expected a 2-D mesh")
+    return nodes
+
+
+def _cell_geometry(m):
+    from . import _core
+
     if _is_result(m):
-        return m.x, m.y
-    try:
-        x, y = m
-        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise TypeError("expected a MeshResult or a pair of node arrays (x, y)") from None
-    if x.shape != y.shape or x.ndim != 2 or min(x.shape) < 2:
-        raise ValueError(f"node arrays x, y must both have shape (nx, ny), nx, ny >= 2; got {x.shape}, {y.shape}")
-    return x, y
+        return m.cell_measures, m.corner_jacobians
+    nodes = _nodes(m)
+    if min(nodes[0].shape) < 3:
+        raise ValueError("cell geometry of bare node arrays needs at least 3 nodes per axis")
+    grid = _core.make_grid([_core.Axis(s, 0.0, 1.0, _core.Boundary.neumann) for s in nodes[0].shape])
+    return _core.cell_geometry(grid, [np.ascontiguousarray(c) for c in nodes])
 
 
-def _edges(x, y):
+def cell_areas(m) -> np.ndarray:
+    """Signed areas (2-D) or volumes (3-D) of the cells, shape (nx-1, ny-1[, nz-1]); > 0 when untangled.
+
+    The exact integral of det of each cell's bilinear (trilinear) map; for a quadrilateral, half
+    the cross product of the diagonals.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = np.meshgrid(np.linspace(0, 2, 3), np.linspace(0, 1, 3), indexing="ij")
+    >>> cell_areas((x, y)).tolist()
+    [[0.5, 0.5], [0.5, 0.5]]
+    """
+    nodes = _nodes(m)
+    if len(nodes) == 2 and not _is_result(m):
+        x, y = nodes
+        return 0.5 * ((x[1:, 1:] - x[:-1, :-1]) * (y[:-1, 1:] - y[1:, :-1]) - (x[:-1, 1:] - x[1:, :-1]) * (y[1:, 1:] - y[:-1, :-1]))
+    return _cell_geometry(m)[0]
+
+
+def corner_jacobians(m) -> np.ndarray:
+    """The smallest corner Jacobian of every cell, shape (nx-1, ny-1[, nz-1]).
+
+    At each of a cell's 2^d corners, det of the d edge vectors from that corner into the cell. A
+    cell is valid when all are positive: a convex, positively oriented quadrilateral, or a
+    hexahedron whose corners all keep their orientation (the usual finite-element test). A
+    quadrilateral with positive area can still fail it (a corner triangle inverted).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = np.meshgrid(np.linspace(0, 1, 3), np.linspace(0, 1, 3), indexing="ij")
+    >>> float(corner_jacobians((x, y)).min())
+    0.25
+    """
+    return _cell_geometry(m)[1]
+
+
+def _edges2(x, y):
     """The four edge vectors of every cell, counter-clockwise in the computational grid:
     P00 -> P10 -> P11 -> P01 -> P00, each as (dx, dy) arrays of shape (nx-1, ny-1)."""
     x00, x10, x11, x01 = x[:-1, :-1], x[1:, :-1], x[1:, 1:], x[:-1, 1:]
@@ -258,50 +400,82 @@ def _edges(x, y):
     return [(x10 - x00, y10 - y00), (x11 - x10, y11 - y10), (x01 - x11, y01 - y11), (x00 - x01, y00 - y01)]
 
 
-def cell_areas(m) -> np.ndarray:
-    """Signed areas of the quadrilateral cells, shape (nx-1, ny-1); > 0 when untangled.
-
-    Half the cross product of the diagonals (equal to the shoelace formula for a quadrilateral).
-    """
-    x, y = _xy(m)
-    return 0.5 * ((x[1:, 1:] - x[:-1, :-1]) * (y[:-1, 1:] - y[1:, :-1]) - (x[:-1, 1:] - x[1:, :-1]) * (y[1:, 1:] - y[:-1, :-1]))
+def _corner(nodes, bits):
+    """The node arrays of one corner of every cell (bit a: offset 1 along axis a)."""
+    sl = tuple(slice(1, None) if b else slice(None, -1) for b in bits)
+    return np.stack([c[sl] for c in nodes], axis=-1)
 
 
 def min_angles(m) -> np.ndarray:
-    """The smallest interior angle of every cell in degrees, shape (nx-1, ny-1) (90 on a uniform grid).
+    """The smallest angle of every cell in degrees, shape (nx-1, ny-1[, nz-1]) (90 on a uniform grid).
 
-    Interior angle = 180 - the turn between consecutive edges, signed by orientation, so a corner
-    turning the wrong way (a tangled or non-convex cell) counts as a reflex angle (> 180) and the
-    cell's other angles shrink.
+    2-D: the smallest interior angle of the quadrilateral, 180 - the turn between consecutive
+    edges, signed by orientation, so a corner turning the wrong way (a tangled or non-convex cell)
+    counts as a reflex angle (> 180) and the cell's other angles shrink. 3-D: the smallest angle
+    between two of the three edges that meet at a corner, over the 8 corners.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y, z = np.meshgrid(*(np.linspace(0, 1, 3),) * 3, indexing="ij")
+    >>> float(min_angles((x, y, z)).min())
+    90.0
     """
-    e = _edges(*_xy(m))
+    nodes = _nodes(m)
+    if len(nodes) == 2:
+        e = _edges2(*nodes)
+        out = None
+        for k in range(4):
+            (ax, ay), (bx, by) = e[k - 1], e[k]
+            turn = np.degrees(np.arctan2(ax * by - ay * bx, ax * bx + ay * by))
+            ang = 180.0 - turn
+            out = ang if out is None else np.minimum(out, ang)
+        return out
     out = None
-    for k in range(4):
-        (ax, ay), (bx, by) = e[k - 1], e[k]
-        turn = np.degrees(np.arctan2(ax * by - ay * bx, ax * bx + ay * by))
-        ang = 180.0 - turn
-        out = ang if out is None else np.minimum(out, ang)
+    for c in range(8):
+        bits = [(c >> a) & 1 for a in range(3)]
+        P = _corner(nodes, bits)
+        edges = []
+        for a in range(3):
+            other = list(bits)
+            other[a] ^= 1
+            edges.append(_corner(nodes, other) - P)
+        for a, b in ((0, 1), (0, 2), (1, 2)):
+            u, v = edges[a], edges[b]
+            cos = np.sum(u * v, axis=-1) / (np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1))
+            ang = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+            out = ang if out is None else np.minimum(out, ang)
     return out
 
 
 def aspect_ratios(m) -> np.ndarray:
-    """sigma1 / sigma2 of each cell's Jacobian at its centre (the bilinear map's), shape (nx-1, ny-1).
+    """sigma_max / sigma_min of each cell's Jacobian at its centre (the multilinear map's), shape (nx-1, ny-1[, nz-1]).
 
-    1 for a square or rhombus-free isotropic cell; the element's anisotropy. NaN for degenerate cells.
+    1 for a square (cube) cell; the element's anisotropy. NaN for degenerate cells.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = np.meshgrid(np.linspace(0, 4, 3), np.linspace(0, 1, 3), indexing="ij")
+    >>> aspect_ratios((x, y)).tolist()
+    [[4.0, 4.0], [4.0, 4.0]]
     """
-    x, y = _xy(m)
+    nodes = _nodes(m)
+    d = len(nodes)
     if _is_result(m):
-        hx = (m.xi[-1] - m.xi[0]) / (len(m.xi) - 1)
-        hy = (m.eta[-1] - m.eta[0]) / (len(m.eta) - 1)
+        h = [(a[-1] - a[0]) / (len(a) - 1) for a in m.axes]
     else:
-        hx = hy = 1.0  # a ratio: the grid spacing cancels only if the grid is square
-    Jc = np.empty(x[:-1, :-1].shape + (2, 2))
-    for k, f in enumerate((x, y)):
-        Jc[..., k, 0] = 0.5 * ((f[1:, :-1] - f[:-1, :-1]) + (f[1:, 1:] - f[:-1, 1:])) / hx
-        Jc[..., k, 1] = 0.5 * ((f[:-1, 1:] - f[:-1, :-1]) + (f[1:, 1:] - f[1:, :-1])) / hy
+        h = [1.0] * d  # a ratio: the grid spacing cancels only if the grid is square
+    Jc = np.zeros(tuple(s - 1 for s in nodes[0].shape) + (d, d))
+    for c in range(2**d):
+        bits = [(c >> a) & 1 for a in range(d)]
+        P = _corner(nodes, bits)
+        for a in range(d):
+            sign = 1.0 if bits[a] else -1.0
+            Jc[..., :, a] += sign * P / (2 ** (d - 1) * h[a])
     ax = singular_values(Jc)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(ax.sigma2 > 0, ax.sigma1 / ax.sigma2, np.nan)
+        return np.where(ax.sigma[..., -1] > 0, ax.sigma[..., 0] / ax.sigma[..., -1], np.nan)
 
 
 def _stats(v: np.ndarray, worst: str) -> dict:
@@ -325,38 +499,47 @@ def summary(m) -> dict:
     Returns
     -------
     dict
-        ``skewness``, ``sigma1``, ``sigma2``, ``equidistribution_error`` (nodes; worst = largest |.|),
-        ``cell_area``, ``min_angle``, ``aspect_ratio`` (cells), each a dict with min, max, mean,
-        worst (index) and nan (count); ``tangled_cells`` (count of cells with area <= 0),
+        ``skewness``, ``sigma1``, ``sigma2`` (``sigma3`` in 3-D), ``equidistribution_error``
+        (nodes; worst = largest |.|), ``cell_area``, ``corner_jacobian``, ``min_angle``,
+        ``aspect_ratio`` (cells), each a dict with min, max, mean, worst (index) and nan
+        (count); ``tangled_cells`` (cells with a corner Jacobian <= 0: not valid),
         ``tangled_nodes`` (det J <= 0) and ``theta``.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> s = summary(otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=33, domain=((-0.5, 0.5),) * 2))
+    >>> s["tangled_cells"], s["skewness"]["min"] >= 1
+    (0, True)
     """
     if not _is_result(m):
-        raise TypeError(f"expected an otmesh MeshResult, got {type(m).__name__}")
+        raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
     J = jacobian(m)
     det = _det(J)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", TangledMeshWarning)
         ax = singular_values(J)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.where(det > 0, 0.5 * (ax.sigma1 / ax.sigma2 + ax.sigma2 / ax.sigma1), np.nan)
-    areas = cell_areas(m)
+        q = skewness(J)
+    areas, corners = _cell_geometry(m)
     eq = equidistribution_error(m)
-    out = {
-        "theta": m.theta,
-        "skewness": _stats(q, "max"),
-        "sigma1": _stats(ax.sigma1, "max"),
-        "sigma2": _stats(ax.sigma2, "min"),
-        "equidistribution_error": _stats(np.abs(eq), "max"),
-        "cell_area": _stats(areas, "min"),
-        "min_angle": _stats(min_angles(m), "min"),
-        "aspect_ratio": _stats(aspect_ratios(m), "max"),
-        "tangled_cells": int((areas <= 0).sum()),
-        "tangled_nodes": int((~(det > 0)).sum()),
-    }
+    out = {"theta": m.theta, "skewness": _stats(q, "max")}
+    for k in range(J.shape[-1]):
+        out[f"sigma{k + 1}"] = _stats(ax.sigma[..., k], "max" if k == 0 else "min")
+    out.update(
+        {
+            "equidistribution_error": _stats(np.abs(eq), "max"),
+            "cell_area": _stats(areas, "min"),
+            "corner_jacobian": _stats(corners, "min"),
+            "min_angle": _stats(min_angles(m), "min"),
+            "aspect_ratio": _stats(aspect_ratios(m), "max"),
+            "tangled_cells": int((~(corners > 0)).sum()),
+            "tangled_nodes": int((~(det > 0)).sum()),
+        }
+    )
     if out["tangled_cells"] or out["tangled_nodes"]:
         warnings.warn(
-            f"tangled mesh: {out['tangled_cells']} cells with area <= 0, {out['tangled_nodes']} nodes "
-            f"with det J <= 0 (worst cell {out['cell_area']['worst']})",
+            f"tangled mesh: {out['tangled_cells']} cells with a corner Jacobian <= 0, {out['tangled_nodes']} "
+            f"nodes with det J <= 0 (worst cell {out['corner_jacobian']['worst']})",
             TangledMeshWarning,
             stacklevel=2,
         )

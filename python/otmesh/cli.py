@@ -152,7 +152,7 @@ def _mesh(a) -> int:
 def _nested_sizes(grid, opt):
     from ._core import nested_grids
 
-    return [g.x.n * g.y.n for g in nested_grids(grid, opt)]
+    return [g.full_size for g in nested_grids(grid, opt)]
 
 
 def build_parser() -> argparse.ArgumentParser:

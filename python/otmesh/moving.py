@@ -1,8 +1,9 @@
-"""Moving meshes by the parabolic Monge-Ampere equation (PMA), for coupling with a user's PDE.
+"""Moving meshes by the parabolic Monge-Ampere equation (PMA), for coupling with a user's PDE,
+in 2-D and 3-D.
 
 :class:`PMA` relaxes a mesh toward equidistribution of a density that may change every step:
 
-    eps (I - gamma Lap_xi) Q_t = (rho(grad Q) det Hess Q)^(1/2),   Q = |xi|^2/2 + phi,
+    eps (I - gamma Lap_xi) Q_t = (rho(grad Q) det Hess Q)^(1/d),   Q = |xi|^2/2 + phi,
 
 one step implicit in (I - gamma Lap) (exactly, by fast diagonalisation, or by the core's
 multigrid), explicit in the right side, with the same discretisation as :func:`otmesh.solve`, so
@@ -29,7 +30,8 @@ import numpy as np
 
 from . import _checks, _core
 from .errors import MovingMeshError
-from .solver import _make_grid
+from .mesh import Mesh
+from .solver import make_grid
 
 __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
@@ -37,62 +39,81 @@ __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
 @dataclass(frozen=True)
 class PMAStep:
-    """What one PMA step did: min det(I + H phi), min cell area and max (rho det)^(1/2)."""
+    """What one PMA step did: min det(I + H phi), the smallest corner Jacobian of the cells
+    (> 0: every cell valid) and max (rho det)^(1/d)."""
 
     step: int
     dt: float
     min_det: float
-    min_area: float
+    min_corner: float
     max_rhs: float
 
 
-def arc_length_monitor(ux, uy, alpha: float = 1.0) -> np.ndarray:
-    """The arc-length monitor rho = sqrt(1 + alpha |grad u|^2) of a field with gradient (ux, uy)."""
-    ux, uy = np.asarray(ux, dtype=np.float64), np.asarray(uy, dtype=np.float64)
+def arc_length_monitor(ux, uy, alpha: float = 1.0, *, uz=None) -> np.ndarray:
+    """The arc-length monitor rho = sqrt(1 + alpha |grad u|^2) of a field with gradient
+    (ux, uy) (and uz in 3-D).
+
+    Examples
+    --------
+    >>> round(float(arc_length_monitor(3.0, 4.0)) ** 2, 12)
+    26.0
+    """
+    g = [np.asarray(c, dtype=np.float64) for c in ((ux, uy) if uz is None else (ux, uy, uz))]
     a = _checks.positive(alpha, "alpha")
-    return np.sqrt(1.0 + a * (ux * ux + uy * uy))
+    return np.sqrt(1.0 + a * sum(c * c for c in g))
 
 
 def smooth(values, n=None, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", passes: int = 4) -> np.ndarray:
-    """``passes`` sweeps of the normalised nine-point filter [1 2 1; 2 4 2; 1 2 1]/16 on node
-    values (nx, ny), with the grid's boundary conditions; constants are unchanged."""
+    """``passes`` sweeps of the normalised filter (1/4, 1/2, 1/4) along each axis (in 2-D the
+    nine-point [1 2 1; 2 4 2; 1 2 1]/16) on node values, with the grid's boundary conditions;
+    constants are unchanged and positive values stay positive.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v = np.ones((5, 5)); v[2, 2] = 17.0
+    >>> float(smooth(v, passes=1)[2, 2])
+    5.0
+    """
     v = np.ascontiguousarray(values, dtype=np.float64)
-    grid, _, _ = _make_grid(v.shape if n is None else n, domain, bc)
+    if n is None and v.ndim == 3 and len(domain) == 2:
+        domain = ((0.0, 1.0),) * 3
+    grid, _, _ = make_grid(v.shape if n is None else n, domain, bc)
     return _core.smooth_nodes(grid, v, int(passes))
 
 
 class PMA:
-    """A mesh relaxed in time by PMA; step it with your own density values.
+    """A mesh relaxed in time by PMA; step it with your own density values. 2-D or 3-D.
 
     Parameters
     ----------
-    n : int or (int, int)
+    n : int or tuple of int
         Nodes per axis (a mesh of n-1 cells per axis).
-    domain : ((x0, x1), (y0, y1))
-    bc : str or (str, str)
+    domain : ((x0, x1), (y0, y1)) or ((x0, x1), (y0, y1), (z0, z1))
+    bc : str or tuple of str
         "neumann" or "periodic", per axis.
     eps : float
         Relaxation time scale (default 1). The mesh's fine-scale response time is about
-        eps * gamma * lambda_min / (rho det)^(1/2): smaller eps follows rho faster but needs
+        eps * gamma * lambda_min / (rho det)^(1/d): smaller eps follows rho faster but needs
         smaller steps.
     gamma : float
         Smoothing of the mesh velocity, a length squared (default 0.1 on the unit square).
     smoothing : int
-        Passes of the nine-point filter applied to each density sample (default 0).
+        Passes of the smoothing filter applied to each density sample (default 0).
     solver : "transform" or "multigrid"
         How (I - gamma Lap) is inverted (exact fast diagonalisation by default).
-    start : MeshResult, optional
+    start : Mesh, optional
         Start from this mesh (e.g. from :func:`otmesh.solve`) instead of the uniform grid.
     """
 
     def __init__(self, n=61, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", *, eps: float = 1.0,
                  gamma: float = 0.1, smoothing: int = 0, solver: str = "transform", start=None):
-        self._grid, self.domain, self.bc = _make_grid(n, domain, bc)
+        self._grid, self.domain, self.bc = make_grid(n, domain, bc)
         opt = _core.PMAOptions()
         opt.eps = _checks.positive(eps, "eps")
         opt.gamma = _checks.positive(gamma, "gamma", allow_zero=True)
         opt.solver = _checks.choice(solver, "solver", ("transform", "multigrid"))
-        self._core = _core.PMA(self._grid, opt)
+        self._core = (_core.PMA2 if len(self.domain) == 2 else _core.PMA3)(self._grid, opt)
         if isinstance(smoothing, bool) or not isinstance(smoothing, (int, np.integer)) or smoothing < 0:
             raise ValueError(f"smoothing must be an integer >= 0, got {smoothing!r}")
         self.smoothing = int(smoothing)
@@ -101,44 +122,65 @@ class PMA:
         if start is not None:
             if tuple(start.shape) != self.shape or tuple(start.bc) != tuple(self.bc):
                 raise ValueError(f"start mesh has shape {start.shape}, bc {start.bc}; this PMA has {self.shape}, {self.bc}")
-            mx, my = self._grid.x.m, self._grid.y.m
-            self._core.phi = np.ascontiguousarray(start.phi[:mx, :my].ravel())
+            self.set_phi(start.phi)
         self._nodes = None
 
     @property
-    def shape(self) -> tuple:
-        return (self._grid.x.n, self._grid.y.n)
+    def dim(self) -> int:
+        return len(self.domain)
 
-    def _xy(self):
+    @property
+    def shape(self) -> tuple:
+        return tuple(self._grid.nodes)
+
+    def _unknowns(self) -> tuple:
+        return tuple(a.m for a in self._grid.axes)
+
+    def set_phi(self, phi) -> None:
+        """Set the mesh from phi on all nodes (shape ``shape``; periodic copies are dropped)."""
+        full = np.asarray(phi, dtype=np.float64)
+        if full.shape != self.shape:
+            raise ValueError(f"phi has shape {full.shape}, the mesh has {self.shape} nodes")
+        sl = tuple(slice(0, m) for m in self._unknowns())
+        self._core.phi = np.ascontiguousarray(full[sl].ravel())
+        self._nodes = None
+
+    @property
+    def nodes(self) -> tuple:
+        """The physical nodes (x, y[, z]), each of shape ``shape``, ``indexing="ij"``."""
         if self._nodes is None:
-            self._nodes = self._core.nodes()
+            self._nodes = tuple(self._core.nodes())
         return self._nodes
 
     @property
     def x(self) -> np.ndarray:
-        """Physical nodes x (nx, ny), ``indexing="ij"``."""
-        return self._xy()[0]
+        """Physical nodes x, ``indexing="ij"``."""
+        return self.nodes[0]
 
     @property
     def y(self) -> np.ndarray:
-        return self._xy()[1]
+        return self.nodes[1]
+
+    @property
+    def z(self) -> np.ndarray:
+        if self.dim < 3:
+            raise AttributeError("a 2-D PMA mesh has no z")
+        return self.nodes[2]
 
     def _rho(self, rho) -> np.ndarray:
-        if callable(rho):
-            vals = rho(self.x, self.y)
-        else:
-            vals = rho
+        vals = rho(*self.nodes) if callable(rho) else rho
         v = np.asarray(vals, dtype=np.float64)
         if v.shape != self.shape:
             raise MovingMeshError(f"PMA step {self.steps + 1}: rho has shape {v.shape}, the mesh has {self.shape} nodes",
                                   self.steps + 1, None, self)
         bad = ~(np.isfinite(v) & (v > 0))
         if bad.any():
-            i, j = np.unravel_index(int(np.argmax(bad)), v.shape)
+            idx = np.unravel_index(int(np.argmax(bad)), v.shape)
+            where = ", ".join(f"{c[idx]:.6g}" for c in self.nodes)
             raise MovingMeshError(
                 f"PMA step {self.steps + 1}: rho must be finite and > 0, but {int(bad.sum())} values are not; "
-                f"rho = {float(v[i, j])!r} at node ({i}, {j}), x = ({self.x[i, j]:.6g}, {self.y[i, j]:.6g}); state kept",
-                self.steps + 1, float(v[i, j]), self)
+                f"rho = {float(v[idx])!r} at node {tuple(int(i) for i in idx)}, x = ({where}); state kept",
+                self.steps + 1, float(v[idx]), self)
         v = np.ascontiguousarray(v)
         if self.smoothing:
             v = _core.smooth_nodes(self._grid, v, self.smoothing)
@@ -149,7 +191,7 @@ class PMA:
 
         Parameters
         ----------
-        rho : array (nx, ny) or callable rho(x, y) or otmesh Density
+        rho : array (shape) or callable rho(x, y[, z]) or otmesh Density
             The density at the current physical nodes (all > 0).
         dt : float
 
@@ -162,67 +204,64 @@ class PMA:
         h = _checks.positive(dt, "dt")
         v = self._rho(rho)
         info = self._core.step(v, h)
-        if not info["accepted"]:
-            raise MovingMeshError(f"PMA step {self.steps + 1}: {info['message']}", self.steps + 1, h, self)
+        if not info.accepted:
+            raise MovingMeshError(f"PMA step {self.steps + 1}: {info.message}", self.steps + 1, h, self)
         self.steps += 1
         self.t += h
         self._nodes = None
-        return PMAStep(self.steps, h, info["min_det"], info["min_area"], info["max_rhs"])
+        return PMAStep(self.steps, h, info.min_det, info.min_corner, info.max_rhs)
 
-    def as_result(self, rho=None):
-        """The current mesh as a :class:`~otmesh.MeshResult`, so that :mod:`otmesh.analysis`,
+    def as_result(self, rho=None) -> Mesh:
+        """The current mesh as a :class:`~otmesh.Mesh`, so that :mod:`otmesh.analysis`,
         :mod:`otmesh.prediction` and :mod:`otmesh.plotting` work on it.
 
         ``rho`` (values at the nodes, or a callable) is the density the mesh was adapted to; the
-        result's ``density`` returns those values at the mesh nodes (and only there), and its
-        theta is the trapezoid rule of rho det J over the computational grid.
+        mesh's ``density`` returns those values at the mesh nodes (and only there), and its
+        theta (and theta_h) is the trapezoid rule of rho det J over the computational grid.
         """
-        from .analysis import cell_areas
         from .densities import Density
-        from .solver import MeshResult
 
         v = np.ones(self.shape) if rho is None else self._rho(rho)
         full = self._phi_full()
-        geo = _core.map_geometry(self._grid, full)
-        j11, j12, j22 = geo["j11"], geo["j12"], geo["j22"]
-        det = j11 * j22 - j12 * j12
-        (x0, x1), (y0, y1) = self.domain
-        wx = np.full(self.shape[0], 1.0)
-        wy = np.full(self.shape[1], 1.0)
-        wx[[0, -1]] = wy[[0, -1]] = 0.5
-        theta = float(np.sum(wx[:, None] * wy[None, :] * v * det) / np.sum(wx[:, None] * wy[None, :]))
-        X, Y = geo["x"], geo["y"]
+        nodes, J = _core.map_geometry(self._grid, full)
+        det = np.linalg.det(J)
+        w = np.ones(self.shape)
+        for a in range(self.dim):
+            wa = np.ones(self.shape[a])
+            wa[[0, -1]] = 0.5
+            w = w * wa.reshape([-1 if b == a else 1 for b in range(self.dim)])
+        theta = float(np.sum(w * v * det) / np.sum(w))
+        nodes = tuple(nodes)
 
         class _Nodal(Density):
             def __init__(self):
-                self.description = "the PMA monitor at the mesh nodes"
+                super().__init__(None, "the PMA monitor at the mesh nodes")
 
-            def __call__(self, x, y):
-                if np.shape(x) == X.shape and np.allclose(x, X) and np.allclose(y, Y):
+            @property
+            def dim(self):
+                return len(nodes)
+
+            def __call__(self, *c):
+                if len(c) == len(nodes) and all(np.shape(a) == b.shape and np.allclose(a, b) for a, b in zip(c, nodes)):
                     return v
                 raise ValueError("this density is known only at the mesh nodes")
 
-        areas = cell_areas((X, Y))
-        return MeshResult(x=X, y=Y, xi=np.linspace(x0, x1, self.shape[0]), eta=np.linspace(y0, y1, self.shape[1]),
-                          phi=full, theta_h=theta, residual=float("nan"), iterations=self.steps,
-                          history=np.zeros(0), converged=True, status="pma", message=f"PMA mesh after {self.steps} steps",
-                          min_cell_area=float(areas.min()), krylov_iterations=0, levels=[], seconds=0.0,
-                          domain=self.domain, bc=self.bc, density=_Nodal(), _j=(j11, j12, j22), _grid=self._grid,
-                          _cache={"theta": theta})
+        return Mesh(nodes=nodes, axes=tuple(np.linspace(lo, hi, k) for (lo, hi), k in zip(self.domain, self.shape)),
+                    phi=full, theta_h=theta, domain=self.domain, bc=self.bc, density=_Nodal(), _jac=J,
+                    _grid=self._grid, _cache={"theta": theta})
 
     def _phi_full(self) -> np.ndarray:
-        mx, my = self._grid.x.m, self._grid.y.m
-        u = np.asarray(self._core.phi).reshape(mx, my)
-        return np.ascontiguousarray(np.pad(u, ((0, self.shape[0] - mx), (0, self.shape[1] - my)), mode="wrap"))
+        u = np.asarray(self._core.phi).reshape(self._unknowns())
+        pad = tuple((0, n - m) for n, m in zip(self.shape, self._unknowns()))
+        return np.ascontiguousarray(np.pad(u, pad, mode="wrap"))
 
     def relax(self, rho, dt: float, rtol: float = 1e-10, max_steps: int = 10000) -> int:
         """Step with a fixed density until the mesh stops moving (max node change <= rtol times
         the domain size). Returns the number of steps; MovingMeshError if max_steps is reached."""
-        (x0, x1), (y0, y1) = self.domain
-        size = max(x1 - x0, y1 - y0)
+        size = max(hi - lo for lo, hi in self.domain)
         for k in range(1, int(max_steps) + 1):
-            xo, yo = self.x.copy(), self.y.copy()
+            old = [c.copy() for c in self.nodes]
             self.step(rho, dt)
-            if max(np.abs(self.x - xo).max(), np.abs(self.y - yo).max()) <= rtol * size:
+            if max(np.abs(c - o).max() for c, o in zip(self.nodes, old)) <= rtol * size:
                 return k
         raise MovingMeshError(f"PMA.relax: not converged in {max_steps} steps", self.steps, None, self)

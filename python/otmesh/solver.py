@@ -1,117 +1,91 @@
-"""The user API of the Monge-Ampere mesh solver: :func:`solve` and its result."""
+"""The user API of the Monge-Ampere mesh solver: :func:`solve`, in 2-D and 3-D."""
 
 from __future__ import annotations
 
+import os
 import time
-from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 import numpy as np
 
 from . import _checks, _core
-from .densities import Density, as_density
+from .densities import as_density
 from .errors import ConvergenceError
+from .mesh import MeshResult, SolveReport
 
-__all__ = ["MeshResult", "solve"]
+__all__ = ["MeshResult", "solve", "make_grid", "memory_available"]
 
 
-@dataclass(frozen=True, eq=False)
-class MeshResult:
-    """An optimal-transport mesh: the image of the uniform grid under x = xi + grad phi.
+def make_grid(n, domain, bc):
+    """The compiled grid for node counts ``n``, a box ``domain`` (2 or 3 intervals) and ``bc``.
 
-    All 2-D arrays have shape (nx, ny) with ``indexing="ij"``: ``x[i, j]`` is the image of
-    ``(xi[i], eta[j])``. On a periodic axis the last node repeats the first, shifted by the
-    period.
-
-    Attributes
-    ----------
-    x, y : numpy.ndarray, (nx, ny)
-        Physical mesh nodes.
-    xi, eta : numpy.ndarray, (nx,), (ny,)
-        The computational grid.
-    phi : numpy.ndarray, (nx, ny)
-        The potential perturbation, P = |xi|^2 / 2 + phi, weighted mean zero.
-    theta : float
-        The continuous theta = (integral of rho over the domain) / |domain| (``thetadef``),
-        by 3 x 3 Gauss quadrature on the cells of the adapted mesh (computed on first access).
-    theta_h : float
-        The discrete equidistribution constant: rho det(I + H_h phi) = theta_h at every node.
-    residual : float
-        max |F| at the returned phi, F = log rho + log det(I + H_h phi) - log theta_h.
-    iterations : int
-        Newton steps on the finest grid.
-    history : numpy.ndarray
-        max |F| before each Newton step on the finest grid, and at the end.
-    converged : bool
-        residual <= rtol.
-    status, message : str
-        Why the solver stopped.
-    min_cell_area : float
-        Smallest signed area of a physical cell (> 0: the mesh is not tangled).
-    krylov_iterations : int
-        FGMRES iterations (multigrid cycles) over all grids.
-    levels : list of dict
-        Per grid of the nested iteration (coarsest first): nodes, Newton and Krylov
-        iterations, continuation steps, residual, seconds.
-    seconds : float
-        Wall time of the solve.
-    domain, bc : tuple
-        What was solved.
-    density : Density
-        The density.
+    Returns
+    -------
+    (grid, box, bcs)
+        The core's Grid2 or Grid3, the checked box and the boundary condition names per axis.
     """
+    box = _checks.domain_box(domain)
+    dim = len(box)
+    counts = _checks.node_counts(n, dim)
+    bcs = _checks.boundaries(bc, dim)
+    for v in counts:
+        if v > 2**30:
+            raise ValueError(f"n = {v} nodes on one axis is beyond what otmesh indexes (at most 2**30)")
+    B = _core.Boundary
+    axes = [_core.Axis(c, lo, hi, getattr(B, b)) for c, (lo, hi), b in zip(counts, box, bcs)]
+    return _core.make_grid(axes), box, bcs
 
-    x: np.ndarray
-    y: np.ndarray
-    xi: np.ndarray
-    eta: np.ndarray
-    phi: np.ndarray
-    theta_h: float
-    residual: float
-    iterations: int
-    history: np.ndarray
-    converged: bool
-    status: str
-    message: str
-    min_cell_area: float
-    krylov_iterations: int
-    levels: list
-    seconds: float
-    domain: tuple
-    bc: tuple
-    density: Density = field(repr=False)
-    _j: tuple = field(repr=False, default=())
-    _grid: object = field(repr=False, default=None)
-    _cache: dict = field(repr=False, default_factory=dict)
 
-    @property
-    def theta(self) -> float:
-        if "theta" not in self._cache:
-            (x0, x1), (y0, y1) = self.domain
-            total = _core.integrate_density(self._grid, self.x, self.y, self.density._core)
-            self._cache["theta"] = float(total / ((x1 - x0) * (y1 - y0)))
-        return self._cache["theta"]
+_make_grid = make_grid
 
-    @property
-    def shape(self) -> tuple[int, int]:
-        """(nx, ny)."""
-        return self.x.shape  # type: ignore[return-value]
 
-    def __repr__(self) -> str:
-        return (
-            f"MeshResult(shape={self.shape}, bc={self.bc}, converged={self.converged}, "
-            f"residual={self.residual:.2e}, iterations={self.iterations}, theta={self.theta:.6g}, "
-            f"min_cell_area={self.min_cell_area:.3e})"
+def memory_available() -> Optional[int]:
+    """Bytes of memory this process can expect to use (MemAvailable on Linux, else physical
+    memory), or None when the system does not say."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def _check_memory(grid, opt) -> None:
+    need = int(_core.solver_memory_estimate(grid, opt))
+    have = memory_available()
+    if have is not None and need > have:
+        nodes = " x ".join(str(v) for v in grid.nodes)
+        raise ValueError(
+            f"a {nodes} grid needs an estimated {need / 2**30:.1f} GiB for the solve, but only "
+            f"{have / 2**30:.1f} GiB of memory is available; use fewer nodes"
         )
 
 
-def _make_grid(n, domain, bc):
-    nx, ny = _checks.node_counts(n)
-    (x0, x1), (y0, y1) = _checks.domain_box(domain)
-    bx, by = _checks.boundaries(bc)
-    B = _core.Boundary
-    grid = _core.Grid(_core.Axis(nx, x0, x1, getattr(B, bx)), _core.Axis(ny, y0, y1, getattr(B, by)))
-    return grid, ((x0, x1), (y0, y1)), (bx, by)
+def _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov):
+    opt = _core.NewtonOptions()
+    opt.rtol = _checks.positive(rtol, "rtol")
+    opt.max_iterations = _checks.integer(max_iterations, "max_iterations", 1)
+    opt.nested = bool(nested)
+    opt.coarsest_cells = _checks.integer(coarsest, "coarsest", 2)
+    opt.coarse_rtol = _checks.positive(coarse_rtol, "coarse_rtol")
+    if not continuation:
+        opt.max_continuation_steps = 0
+    for name, value in (multigrid or {}).items():
+        _checks.choice(name, "multigrid option", ["pre_smooth", "post_smooth", "cycle", "max_coarse"])
+        setattr(opt.multigrid, name, _checks.integer(value, name, 0))
+    if opt.multigrid.cycle not in (1, 2):
+        raise ValueError("multigrid cycle must be 1 (V) or 2 (W)")
+    if opt.multigrid.max_coarse < 4:
+        raise ValueError("multigrid max_coarse must be >= 4")
+    for name, value in (krylov or {}).items():
+        _checks.choice(name, "krylov option", ["restart", "max_iterations"])
+        setattr(opt.krylov, name, _checks.integer(value, name, 1))
+    return opt
 
 
 def solve(
@@ -132,24 +106,25 @@ def solve(
     multigrid: Optional[dict] = None,
     krylov: Optional[dict] = None,
 ) -> MeshResult:
-    """Compute the optimal-transport mesh that equidistributes ``rho``.
+    """Compute the optimal-transport mesh that equidistributes ``rho``, in 2-D or 3-D.
 
-    Solves rho(xi + grad phi) det(I + Hess phi) = theta_h for phi on an nx by ny grid of the
-    rectangle ``domain`` (computational and physical domain are the same), by Newton's method
-    with multigrid-preconditioned GMRES, a line search that never tangles the mesh,
-    continuation in the density's strength when plain Newton fails, and nested iteration from
-    coarser grids.
+    Solves rho(xi + grad phi) det(I + Hess phi) = theta_h for phi on a grid of the box
+    ``domain`` (computational and physical domain are the same), by Newton's method with
+    multigrid-preconditioned GMRES, a line search that never tangles the mesh, continuation in
+    the density's strength when plain Newton fails, and nested iteration from coarser grids.
+    The dimension is the number of intervals in ``domain``.
 
     Parameters
     ----------
     rho : Density or callable
-        An :mod:`otmesh.densities` object, or ``rho(x, y) -> array`` called on whole 1-D float64
-        arrays (it must return finite positive float values of the same shape).
-    n : int or (int, int)
-        Nodes per axis including both boundary nodes (>= 3).
-    domain : ((x0, x1), (y0, y1))
-        The rectangle.
-    bc : {"neumann", "periodic"} or a pair of them
+        An :mod:`otmesh.densities` object, or ``rho(x, y)`` / ``rho(x, y, z)`` called on whole
+        1-D float64 arrays (it must return finite positive float values of the same shape).
+    n : int or tuple of int
+        Nodes per axis including both boundary nodes (>= 3): one count for every axis, or one
+        per axis.
+    domain : ((x0, x1), (y0, y1)) or ((x0, x1), (y0, y1), (z0, z1))
+        The box.
+    bc : {"neumann", "periodic"} or one per axis
         Per axis: "neumann" maps each side onto itself (nodes slide along it); "periodic" makes
         x - xi periodic.
     rtol : float
@@ -180,11 +155,14 @@ def solve(
     Returns
     -------
     MeshResult
+        The mesh (nodes ``x, y[, z]`` of shape ``n``, ``indexing="ij"``) and the solve's report.
 
     Raises
     ------
     ValueError, TypeError
-        Bad arguments, or density values that are not finite and positive.
+        Bad arguments (named in the message), density values that are not finite and positive,
+        or a grid too large for the available memory (refused before any allocation, with the
+        estimated size).
     ConvergenceError
         The solve did not converge and ``check`` is True.
 
@@ -195,31 +173,20 @@ def solve(
     >>> m = otmesh.solve(rho, n=61, domain=((-0.5, 0.5), (-0.5, 0.5)))
     >>> round(m.theta, 4)
     1.3142
+    >>> m3 = otmesh.solve(rho, n=17, domain=((-0.5, 0.5),) * 3)
+    >>> m3.z.shape, m3.converged
+    ((17, 17, 17), True)
     """
     density = as_density(rho)
-    grid, box, bcs = _make_grid(n, domain, bc)
-    opt = _core.NewtonOptions()
-    opt.rtol = _checks.positive(rtol, "rtol")
-    opt.max_iterations = _checks.integer(max_iterations, "max_iterations", 1)
-    opt.nested = bool(nested)
-    opt.coarsest_cells = _checks.integer(coarsest, "coarsest", 2)
-    opt.coarse_rtol = _checks.positive(coarse_rtol, "coarse_rtol")
-    if not continuation:
-        opt.max_continuation_steps = 0
-    for name, value in (multigrid or {}).items():
-        _checks.choice(name, "multigrid option", ["pre_smooth", "post_smooth", "cycle", "max_coarse"])
-        setattr(opt.multigrid, name, _checks.integer(value, name, 0))
-    if opt.multigrid.cycle not in (1, 2):
-        raise ValueError("multigrid cycle must be 1 (V) or 2 (W)")
-    if opt.multigrid.max_coarse < 4:
-        raise ValueError("multigrid max_coarse must be >= 4")
-    for name, value in (krylov or {}).items():
-        _checks.choice(name, "krylov option", ["restart", "max_iterations"])
-        setattr(opt.krylov, name, _checks.integer(value, name, 1))
+    grid, box, bcs = make_grid(n, domain, bc)
+    dim = len(box)
+    compiled = density.core_for(dim)
+    opt = _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable(iteration, residual)")
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable(level, nlevels, iteration, residual)")
+    _check_memory(grid, opt)
 
     def hook(level, nlevels, iteration, residual):
         if progress is not None:
@@ -229,37 +196,39 @@ def solve(
 
     hooked = hook if (callback is not None or progress is not None) else None
     t0 = time.perf_counter()
-    raw = _core.solve_monge_ampere(grid, density._core, opt, hooked)
+    raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
     seconds = time.perf_counter() - t0
-    geo = _core.map_geometry(grid, raw["phi"])
-    result = MeshResult(
-        x=geo["x"],
-        y=geo["y"],
-        xi=np.linspace(box[0][0], box[0][1], grid.x.n),
-        eta=np.linspace(box[1][0], box[1][1], grid.y.n),
-        phi=raw["phi"],
-        theta_h=float(np.exp(raw["log_theta_h"])),
-        residual=float(raw["residual"]),
-        iterations=int(raw["iterations"]),
-        history=np.asarray(raw["history"], dtype=float),
-        converged=bool(raw["converged"]),
-        status=str(raw["status"]),
-        message=str(raw["message"]),
-        min_cell_area=float(raw["min_cell_area"]),
-        krylov_iterations=int(raw["krylov_iterations"]),
-        levels=list(raw["levels"]),
+    phi = raw.phi
+    nodes, _ = _core.map_geometry(grid, phi)
+    report = SolveReport(
+        residual=float(raw.residual),
+        iterations=int(raw.iterations),
+        history=np.asarray(raw.history, dtype=float),
+        converged=bool(raw.converged),
+        status=str(raw.status),
+        message=str(raw.message),
+        krylov_iterations=int(raw.krylov_iterations),
+        levels=list(raw.levels),
         seconds=seconds,
+        rounding_level=float(raw.rounding_level),
+        min_det=float(raw.min_det),
+    )
+    result = MeshResult(
+        nodes=tuple(nodes),
+        axes=tuple(np.linspace(lo, hi, c) for (lo, hi), c in zip(box, grid.nodes)),
+        phi=phi,
+        theta_h=float(np.exp(raw.log_theta_h)),
         domain=box,
         bc=bcs,
         density=density,
-        _j=(geo["j11"], geo["j12"], geo["j22"]),
         _grid=grid,
+        report=report,
     )
-    if not (result.min_cell_area > 0):
-        # The line search never accepts a tangled iterate; this guards the guarantee itself.
+    if not (raw.min_corner_jacobian > 0):
+        # The line search never accepts an invalid iterate; this guards the guarantee itself.
         raise ConvergenceError(
-            f"the returned mesh is tangled (min cell area {result.min_cell_area:.3e})",
-            result.history,
+            f"the returned mesh has invalid cells (min corner Jacobian {raw.min_corner_jacobian:.3e})",
+            report.history,
             result,
         )
     if check and not result.converged:

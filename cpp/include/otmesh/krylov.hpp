@@ -3,8 +3,10 @@
 /// Restarted flexible GMRES (right preconditioned), for the nonsymmetric Newton systems.
 /// Non-convergence is reported in the result, not thrown.
 
-#include <Eigen/Core>
 #include <functional>
+#include <vector>
+
+#include "otmesh/vector.hpp"
 
 namespace otmesh {
 
@@ -19,12 +21,22 @@ struct KrylovResult {
     bool converged = false;          ///< relative_residual <= rtol.
 };
 
-/// y = op(x).
-using LinearOperator = std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)>;
+/// y = op(x) for arrays of the system's size.
+using LinearOperator = std::function<void(const double* x, double* y)>;
+
+/// Storage of the Krylov bases, kept between solves of the same size so that repeated solves
+/// (one per Newton step) do not allocate.
+struct KrylovWorkspace {
+    std::vector<Vector> V, Z;
+    Vector r, w;
+};
 
 /// Solve A x = b to ||b - A x|| <= rtol ||b|| with right preconditioner M (any operator that
 /// approximates A^-1; it may change between calls). x holds the initial guess on entry.
-KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Eigen::VectorXd& b,
-                    Eigen::VectorXd& x, double rtol, const KrylovOptions& options);
+KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vector& b, Vector& x, double rtol,
+                    const KrylovOptions& options, KrylovWorkspace& work);
+/// The same with a workspace of its own.
+KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vector& b, Vector& x, double rtol,
+                    const KrylovOptions& options);
 
 }  // namespace otmesh

@@ -1,72 +1,105 @@
 #pragma once
 /// \file ma_discretization.hpp
 /// Second-order finite differences for the log form of the Monge-Ampere equation (`pmaeqa1`)
-/// with P = |xi|^2 / 2 + phi, at the nodes of a structured grid:
+/// with P = |xi|^2 / 2 + phi, at the nodes of a structured grid in D = 2 or 3 dimensions:
 ///
 ///     F(phi) = t log rho(xi + grad_h phi) + log det(I + H_h phi) - s = 0,
 ///
-/// where grad_h and H_h are the central gradient and the nine-point Hessian (ghost nodes by even
-/// reflection on Neumann ends, wrap on periodic axes), s = log theta_h, and t in [0, 1] scales
-/// the density's strength (t = 1 is the equation; smaller t is the continuation path).
-/// The linearisation in phi is the nine-point operator
+/// where grad_h and H_h are the central gradient and the compact Hessian (geometry.hpp; ghost
+/// nodes by even reflection on Neumann ends, wrap on periodic axes), s = log theta_h, and t in
+/// [0, 1] scales the density's strength (t = 1 is the equation; smaller t is the continuation
+/// path). The linearisation in phi is the compact operator
 ///
 ///     L delta = A : H_h delta + b . grad_h delta,   A = (I + H_h phi)^-1,  b = t grad(log rho),
 ///
-/// the exact derivative of F, so Newton converges quadratically.
+/// the exact derivative of F, so Newton converges quadratically. Krylov applies it matrix-free
+/// from its coefficient fields in double precision (NewtonOperator); multigrid smooths with the
+/// same operator as an `Edges` stencil (9 points in 2-D, 19 in 3-D) stored in float.
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "otmesh/density.hpp"
 #include "otmesh/grid.hpp"
+#include "otmesh/layout.hpp"
 #include "otmesh/stencil.hpp"
+#include "otmesh/symmetric.hpp"
 
 namespace otmesh {
 
 /// Quantities at the nodes for one phi (unknown-grid arrays).
+template <int D>
 struct MAState {
-    std::vector<double> x, y;          ///< mesh node: xi + phi_xi, eta + phi_eta.
-    std::vector<double> j11, j12, j22; ///< the Jacobian J = I + H_h phi of the map.
-    std::vector<double> rho, rho_x, rho_y;
-    std::vector<double> F;             ///< residual (after residual()).
-    double min_det = 0.0;              ///< min over nodes of det J.
-    double min_j11 = 0.0;              ///< min over nodes of J11.
-    bool admissible = false;           ///< J positive definite at every node and all cells positive.
-    double min_cell_area = 0.0;        ///< min over cells of the signed area of the physical cell.
+    static constexpr int NJ = sym_size(D);
+    Vector x;      ///< mesh nodes xi + grad_h phi (size() by D).
+    Vector jac;    ///< J = I + H_h phi, packed (size() by NJ).
+    Vector det;    ///< det J.
+    Vector rho;    ///< rho at the nodes (when admissible).
+    Vector grad;   ///< grad rho (size() by D; when admissible and asked for).
+    Vector F;      ///< residual (after residual()).
+    double min_det = 0.0;       ///< min over nodes of det J.
+    bool positive = false;      ///< J positive definite at every node.
+    double min_corner = 0.0;    ///< min corner Jacobian of the physical cells (when positive).
+    bool admissible = false;    ///< positive and every physical cell valid.
 };
 
-/// Central gradient and Hessian of a grid function (unknown-grid arrays).
-void grid_derivatives(const Grid& g, const double* f, double* fx, double* fy, double* fxx,
-                      double* fxy, double* fyy);
+template <int D>
+class MADiscretization;
 
+/// The Newton operator L delta = A : H_h delta + b . grad_h delta at one state, applied
+/// matrix-free in double precision from its coefficient fields A = J^-1 (packed) and
+/// b = t grad(log rho): the operator FGMRES solves with.
+template <int D>
+class NewtonOperator {
+public:
+    static constexpr int NJ = sym_size(D);
+    std::size_t size() const { return layout_ ? layout_->size() : 0; }
+    /// y = L v.
+    void apply(const double* v, double* y) const;
+
+private:
+    friend class MADiscretization<D>;
+    std::shared_ptr<const Layout<D>> layout_;
+    std::array<Vector, NJ> a_;  ///< entries of A, one array each.
+    std::array<Vector, D> b_;   ///< components of b.
+};
+
+template <int D>
 class MADiscretization {
 public:
-    MADiscretization(const Grid& grid, const Density& density);
+    static constexpr int NJ = sym_size(D);
+    MADiscretization(const Grid<D>& grid, const Density& density);
 
-    const Grid& grid() const { return grid_; }
+    const Grid<D>& grid() const { return layout_->grid(); }
+    const std::shared_ptr<const Layout<D>>& layout() const { return layout_; }
 
     /// Split the unknown as phi = phi_ref + psi: evaluate() then takes psi and adds the
     /// derivatives of phi_ref (computed once). Newton's unknown psi stays small, so rounding
     /// (eps |psi| / h^2) does not floor the residual. An empty phi_ref removes the split.
-    void set_base(const std::vector<double>& phi_ref);
+    void set_base(const Vector& phi_ref);
 
-    /// Map, Jacobian and admissibility for phi (psi after set_base); the density is evaluated only when the state is
-    /// admissible (with its gradient when `gradient`).
-    void evaluate(const double* phi, bool gradient, MAState& st) const;
+    /// Map, Jacobian and admissibility for phi (psi after set_base); the density is evaluated
+    /// only when the state is admissible (with its gradient when `gradient`).
+    void evaluate(const double* phi, bool gradient, MAState<D>& st) const;
     /// st.F = t log rho + log det J - s (requires an admissible evaluated state).
-    void residual(double t, double s, MAState& st) const;
-    /// The linearisation of F at st (evaluated with gradient) into L (same grid), folded.
-    void linearize(const MAState& st, double t, Stencil9& L) const;
+    void residual(double t, double s, MAState<D>& st) const;
+    /// The linearisation of F at st (evaluated with gradient): the exact operator into op, and
+    /// the same operator as a folded float stencil into P (the preconditioner's fine level).
+    void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P) const;
     /// Largest alpha in (0, inf] with I + H_h(phi + a delta) positive definite at all nodes for
-    /// all a in [0, alpha), given J at phi in st.
-    double max_admissible_step(const MAState& st, const double* delta) const;
+    /// all a in [0, alpha), given J at phi in st: at each node 1 / max(0, -mu_min), mu_min the
+    /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp).
+    double max_admissible_step(const MAState<D>& st, const double* delta) const;
 
 private:
-    Grid grid_;
+    std::shared_ptr<const Layout<D>> layout_;
     const Density& density_;
-    std::vector<double> xi_, eta_;  ///< node coordinates of the unknowns
-    mutable std::vector<double> wx_, wy_;  ///< wrapped evaluation points
-    std::array<std::vector<double>, 5> base_;  ///< derivatives of phi_ref: x, y, xx, xy, yy
+    mutable Vector wrapped_;  ///< evaluation points wrapped into periodic boxes.
+    mutable Vector scratch_hess_;  ///< second differences of a Newton step.
+    Vector base_grad_, base_hess_;  ///< derivatives of phi_ref.
+    Vector xi_;  ///< coordinates of the unknowns (size() by D).
+    bool any_periodic_ = false;
 };
 
 }  // namespace otmesh

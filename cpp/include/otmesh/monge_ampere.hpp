@@ -1,11 +1,12 @@
 #pragma once
 /// \file monge_ampere.hpp
 /// The nonlinear solver for the Monge-Ampere mesh equation (`pmaeqa1`) in log form
-/// (see ma_discretization.hpp): Newton's method on the unknowns (phi, s = log theta_h), with
+/// (ma_discretization.hpp), in D = 2 or 3 dimensions: Newton's method on the unknowns
+/// (phi, s = log theta_h), with
 ///  - each Newton system [L -1; w^T 0] solved by flexible GMRES preconditioned by geometric
 ///    multigrid on L (multigrid.hpp), to a tolerance that tightens as F falls (inexact Newton);
 ///  - a line search that keeps I + H_h phi positive definite at every node and every physical
-///    cell positively oriented (the mesh never tangles) and decreases ||F||_2;
+///    cell valid (all corner Jacobians positive: the mesh never tangles) and decreases ||F||_2;
 ///  - continuation in the density's strength t (F_t = t log rho + log det - s) when a plain
 ///    Newton solve fails;
 ///  - nested iteration: solve on coarser grids first and interpolate (cubic), so the Newton steps
@@ -13,6 +14,7 @@
 /// Non-convergence is a status of the result, never an exception; bad input throws
 /// std::invalid_argument.
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,18 +27,18 @@
 namespace otmesh {
 
 struct NewtonOptions {
-    int max_iterations = 50;            ///< Newton steps allowed on each grid.
-    double rtol = 1e-10;                ///< target for max |F| on the finest grid.
-    bool nested = true;                 ///< nested iteration from coarser grids.
-    int coarsest_cells = 32;            ///< nested iteration never coarsens an axis below this.
-    double coarse_rtol = 1e-7;          ///< target on the coarser grids (never below rtol).
-    int max_continuation_steps = 200;   ///< continuation steps in t before giving up.
-    int continuation_newton = 12;       ///< Newton steps allowed per continuation step.
-    double armijo = 1e-4;               ///< sufficient-decrease constant of the line search.
-    double min_step = 1e-6;             ///< a line search shorter than this fails the Newton step.
-    double forcing_max = 0.1;           ///< largest relative tolerance of a linear solve.
-    MultigridOptions multigrid;         ///< smoothing, cycle and coarsest size of the preconditioner.
-    KrylovOptions krylov;               ///< restart length and iteration cap of FGMRES.
+    int max_iterations = 50;           ///< Newton steps allowed on each grid.
+    double rtol = 1e-10;               ///< target for max |F| on the finest grid.
+    bool nested = true;                ///< nested iteration from coarser grids.
+    int coarsest_cells = 32;           ///< nested iteration never coarsens an axis below this.
+    double coarse_rtol = 1e-7;         ///< target on the coarser grids (never below rtol).
+    int max_continuation_steps = 200;  ///< continuation steps in t before giving up.
+    int continuation_newton = 12;      ///< Newton steps allowed per continuation step.
+    double armijo = 1e-4;              ///< sufficient-decrease constant of the line search.
+    double min_step = 1e-6;            ///< a line search shorter than this fails the Newton step.
+    double forcing_max = 0.1;          ///< largest relative tolerance of a linear solve.
+    MultigridOptions multigrid;        ///< smoothing, cycle and coarsest size of the preconditioner.
+    KrylovOptions krylov;              ///< restart length and iteration cap of FGMRES.
 };
 
 enum class SolveStatus {
@@ -53,30 +55,31 @@ std::string to_string(SolveStatus s);
 
 /// What happened on one grid of the nested iteration.
 struct LevelReport {
-    int nx = 0, ny = 0;           ///< nodes of the grid.
-    int newton_iterations = 0;    ///< Newton steps taken (all attempts).
-    int krylov_iterations = 0;    ///< FGMRES iterations (multigrid cycles) taken.
-    int continuation_steps = 0;   ///< accepted continuation steps (0: plain Newton sufficed).
-    double residual = 0.0;        ///< final max |F|.
-    double seconds = 0.0;         ///< wall time on this grid.
-    bool converged = false;       ///< reached its target.
-    bool skipped = false;         ///< could not be solved and was dropped from nested iteration.
+    std::vector<int> nodes;      ///< nodes per axis of the grid.
+    int newton_iterations = 0;   ///< Newton steps taken (all attempts).
+    int krylov_iterations = 0;   ///< FGMRES iterations (multigrid cycles) taken.
+    int continuation_steps = 0;  ///< accepted continuation steps (0: plain Newton sufficed).
+    double residual = 0.0;       ///< final max |F|.
+    double seconds = 0.0;        ///< wall time on this grid.
+    bool converged = false;      ///< reached its target.
+    bool skipped = false;        ///< could not be solved and was dropped from nested iteration.
 };
 
+template <int D>
 struct MongeAmpereResult {
-    Grid grid;                         ///< the finest grid.
-    std::vector<double> phi;           ///< phi at the unknowns of grid (weighted mean zero).
-    double log_theta_h = 0.0;          ///< s = log theta_h, the discrete equidistribution constant.
-    double residual = 0.0;             ///< max |F| at the returned phi.
-    int iterations = 0;                ///< Newton steps on the finest grid.
-    int krylov_iterations = 0;         ///< FGMRES iterations over all grids.
-    std::vector<double> history;       ///< max |F| before each Newton step on the finest grid, and at the end.
-    std::vector<LevelReport> levels;   ///< coarsest first.
+    Grid<D> grid;                     ///< the finest grid.
+    Vector phi;          ///< phi at the unknowns of grid (weighted mean zero).
+    double log_theta_h = 0.0;         ///< s = log theta_h, the discrete equidistribution constant.
+    double residual = 0.0;            ///< max |F| at the returned phi.
+    int iterations = 0;               ///< Newton steps on the finest grid.
+    int krylov_iterations = 0;        ///< FGMRES iterations over all grids.
+    Vector history;      ///< max |F| before each Newton step on the finest grid, and at the end.
+    std::vector<LevelReport> levels;  ///< coarsest first.
     SolveStatus status = SolveStatus::MaxIterations;
-    std::string message;               ///< why it stopped, in words.
-    double min_cell_area = 0.0;        ///< min signed physical cell area at the returned phi.
-    double min_det = 0.0;              ///< min det(I + H phi) over nodes.
-    double rounding_level = 0.0;       ///< estimate of the smallest max |F| double precision resolves.
+    std::string message;              ///< why it stopped, in words.
+    double min_corner_jacobian = 0.0; ///< min corner Jacobian of the physical cells (> 0: valid).
+    double min_det = 0.0;             ///< min det(I + H phi) over nodes.
+    double rounding_level = 0.0;      ///< estimate of the smallest max |F| double precision resolves.
     bool converged() const { return status == SolveStatus::Converged; }
 };
 
@@ -84,11 +87,18 @@ struct MongeAmpereResult {
 using NewtonCallback = std::function<void(int, int, int, double)>;
 
 /// Solve rho(xi + grad phi) det(I + H phi) = theta_h on `grid`.
-MongeAmpereResult solve_monge_ampere(const Grid& grid, const Density& rho,
-                                     const NewtonOptions& options = NewtonOptions(),
-                                     const NewtonCallback& callback = NewtonCallback());
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
+                                        const NewtonOptions& options = NewtonOptions(),
+                                        const NewtonCallback& callback = NewtonCallback());
 
 /// The grids of nested iteration for `grid`, coarsest first (the last is `grid`).
-std::vector<Grid> nested_grids(const Grid& grid, const NewtonOptions& options);
+template <int D>
+std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& options);
+
+/// Estimated peak memory of solve_monge_ampere on `grid`, in bytes (the finest grid dominates:
+/// its Newton states, the stencil and Galerkin hierarchy, and the FGMRES basis).
+template <int D>
+std::size_t solver_memory_estimate(const Grid<D>& grid, const NewtonOptions& options);
 
 }  // namespace otmesh
