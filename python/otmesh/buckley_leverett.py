@@ -232,22 +232,14 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
 def l1_error(result: BLResult, reference: BLResult) -> float:
     """The L1 difference of two runs' piecewise-constant solutions over [0, 1]^2, sampled at the
     reference's cell centroids (point location in the result's quadrilateral mesh, exact)."""
-    from matplotlib.tri import Triangulation
+    from ._locate import locate_in_quads
 
-    x, y = result.x, result.y
-    nx, ny = x.shape
-    k = np.arange(nx * ny).reshape(nx, ny)
-    a, b, c, d = k[:-1, :-1].ravel(), k[1:, :-1].ravel(), k[1:, 1:].ravel(), k[:-1, 1:].ravel()
-    tris = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
-    tri = Triangulation(x.ravel(), y.ravel(), tris)
-    finder = tri.get_trifinder()
     xr, yr = reference.x, reference.y
     cx = 0.25 * (xr[:-1, :-1] + xr[1:, :-1] + xr[1:, 1:] + xr[:-1, 1:])
     cy = 0.25 * (yr[:-1, :-1] + yr[1:, :-1] + yr[1:, 1:] + yr[:-1, 1:])
-    ti = finder(cx.ravel(), cy.ravel())
-    if (ti < 0).any():
-        raise ValueError(f"{int((ti < 0).sum())} reference points fall outside the mesh")
-    cells = ti % (len(tris) // 2)
+    cells = locate_in_quads(result.x, result.y, cx.ravel(), cy.ravel())
+    if (cells < 0).any():
+        raise ValueError(f"{int((cells < 0).sum())} reference points fall outside the mesh")
     uh = result.u.ravel()[cells]
     area = 0.5 * ((xr[1:, 1:] - xr[:-1, :-1]) * (yr[:-1, 1:] - yr[1:, :-1]) - (xr[:-1, 1:] - xr[1:, :-1]) * (yr[1:, 1:] - yr[:-1, :-1]))
     return float(np.sum(np.abs(uh - reference.u.ravel()) * area.ravel()))

@@ -11,14 +11,14 @@ from . import densities
 from .errors import ConvergenceError
 
 DENSITIES = {
-    # name: (help, default domain, default bc)
-    "ring": ("1 + alpha1 sech^2(alpha2 (R^2 - a^2)) (rho_sech, section 4.2)", ((-0.5, 0.5), (-0.5, 0.5)), "neumann"),
-    "blowup": ("the ring with a = 0 (defaults alpha1 = 50, alpha2 = 100)", ((-0.5, 0.5), (-0.5, 0.5)), "neumann"),
-    "shock": ("periodic linear shock of section 3.2.1 (alpha, beta, direction)", ((0.0, 1.0), (0.0, 1.0)), "periodic"),
-    "two-shocks": ("two orthogonal shocks of section 3.2.2", ((0.0, 1.0), (0.0, 1.0)), "periodic"),
-    "sinusoid": ("sinusoidal feature of section 5.1 (alpha1, alpha2, amplitude)", ((-0.5, 0.5), (-0.5, 0.5)), "periodic,neumann"),
-    "front": ("single planar front 1 + alpha sech^2(beta (x - 1/2))", ((0.0, 1.0), (0.0, 1.0)), "neumann"),
-    "uniform": ("rho = 1 (the identity map)", ((0.0, 1.0), (0.0, 1.0)), "neumann"),
+    # name: (help, default box per axis, default bc, dimensions it exists in)
+    "ring": ("1 + alpha1 sech^2(alpha2 (R^2 - a^2)) (rho_sech, section 4.2; a sphere in 3-D)", (-0.5, 0.5), "neumann", (2, 3)),
+    "blowup": ("the ring with a = 0 (defaults alpha1 = 50, alpha2 = 100)", (-0.5, 0.5), "neumann", (2, 3)),
+    "shock": ("periodic linear shock of section 3.2.1 (alpha, beta, direction)", (0.0, 1.0), "periodic", (2, 3)),
+    "two-shocks": ("two orthogonal shocks of section 3.2.2", (0.0, 1.0), "periodic", (2,)),
+    "sinusoid": ("sinusoidal feature of section 5.1 (alpha1, alpha2, amplitude)", (-0.5, 0.5), "periodic,neumann", (2,)),
+    "front": ("single planar front 1 + alpha sech^2(beta (x - 1/2))", (0.0, 1.0), "neumann", (2, 3)),
+    "uniform": ("rho = 1 (the identity map)", (0.0, 1.0), "neumann", (2, 3)),
 }
 
 EPILOG = """examples:
@@ -26,21 +26,45 @@ EPILOG = """examples:
   otmesh mesh --density blowup --n 129 --plot blowup.png
   otmesh mesh --density shock --alpha 50 --direction 1 1 --n 64 --bc periodic --out shock.npz
   otmesh mesh --density sinusoid --alpha1 50 --alpha2 50 --n 60 --bc periodic,neumann
+  otmesh mesh --density ring --n 65 65 65 --domain -0.5 0.5 -0.5 0.5 -0.5 0.5 --out ring3d.vtu
 
-The .npz file holds x, y (nx, ny) physical nodes, xi, eta, phi, theta, theta_h and the residual
-history; read it with numpy.load(path) or otmesh.io.load_npz(path).
+The dimension is that of --domain (4 numbers: 2-D, 6: 3-D), else the number of --n values (3: 3-D),
+else --dim. The .npz file holds x, y (and z) physical nodes, xi, eta (zeta), phi, theta, theta_h and
+the residual history; read it with numpy.load(path) or otmesh.io.load_npz(path). Mesh files (.vtu,
+.xdmf, .msh, ...) hold quadrilaterals (2-D) or hexahedra (3-D), or --cells triangle / tetra.
 """
 
 
-def _density_from_args(a) -> densities.Density:
+def _dimension(a) -> int:
+    if a.domain is not None:
+        if len(a.domain) not in (4, 6):
+            raise ValueError(f"--domain takes 4 numbers (X0 X1 Y0 Y1) or 6 (with Z0 Z1), got {len(a.domain)}")
+        return len(a.domain) // 2
+    if len(a.n) == 3:
+        return 3
+    return a.dim
+
+
+def _density_from_args(a, dim: int) -> densities.Density:
     name = a.density
+    if dim not in DENSITIES[name][3]:
+        raise ValueError(f"density {name!r} exists in 2-D only; choose from "
+                         f"{[k for k, v in DENSITIES.items() if dim in v[3]]} in 3-D")
+    centre = None
+    if a.centre is not None:
+        if len(a.centre) != dim:
+            raise ValueError(f"--centre takes {dim} numbers in {dim}-D, got {len(a.centre)}")
+        centre = tuple(a.centre)
     if name == "ring":
-        return densities.ring(_or(a.alpha1, 10.0), _or(a.alpha2, 200.0), _or(a.a, 0.25), a.centre)
+        return densities.ring(_or(a.alpha1, 10.0), _or(a.alpha2, 200.0), _or(a.a, 0.25), centre)
     if name == "blowup":
-        return densities.blowup(_or(a.alpha1, 50.0), _or(a.alpha2, 100.0), a.centre)
+        return densities.blowup(_or(a.alpha1, 50.0), _or(a.alpha2, 100.0), centre)
     if name == "shock":
         al = _or(a.alpha, 50.0)
-        return densities.linear_shock(al, _or(a.beta, al), direction=tuple(a.direction or (1, 1)))
+        direction = tuple(a.direction) if a.direction else (1,) * dim
+        if len(direction) != dim:
+            raise ValueError(f"--direction takes {dim} integers in {dim}-D, got {len(direction)}")
+        return densities.linear_shock(al, _or(a.beta, al), direction=direction)
     if name == "two-shocks":
         s1 = densities.linear_shock(_or(a.alpha, 50.0), _or(a.beta, 50.0), direction=(1, 1))
         s2 = densities.linear_shock(10.0, 25.0, direction=(1, -1))
@@ -48,7 +72,7 @@ def _density_from_args(a) -> densities.Density:
     if name == "sinusoid":
         return densities.sinusoid(_or(a.alpha1, 20.0), _or(a.alpha2, 100.0), _or(a.amplitude, 0.2))
     if name == "front":
-        return densities.front(_or(a.alpha, 10.0), _or(a.beta, 40.0), normal=(1.0, 0.0), offset=0.5)
+        return densities.front(_or(a.alpha, 10.0), _or(a.beta, 40.0), normal=(1.0,) + (0.0,) * (dim - 1), offset=0.5)
     return densities.constant(1.0)
 
 
@@ -93,25 +117,36 @@ def _parse_bc(text):
 
 def _mesh(a) -> int:
     from . import io
-    from .solver import _make_grid, solve
+    from .solver import make_grid, solve
 
+    dim = _dimension(a)
     info = DENSITIES[a.density]
-    domain = info[1] if a.domain is None else ((a.domain[0], a.domain[1]), (a.domain[2], a.domain[3]))
+    if a.domain is None:
+        domain = (info[1],) * dim
+    else:
+        domain = tuple((a.domain[2 * k], a.domain[2 * k + 1]) for k in range(dim))
     bc = _parse_bc(a.bc or info[2])
+    if len(a.n) not in (1, dim):
+        raise ValueError(f"--n takes one value or {dim} (one per axis) in {dim}-D, got {len(a.n)}")
     n = a.n[0] if len(a.n) == 1 else tuple(a.n)
-    rho = _density_from_args(a)
+    rho = _density_from_args(a, dim)
     if a.out:
         io.check_path(a.out)  # an unknown suffix or a missing meshio fails before the solve
+        if a.cells is not None and a.cells not in io.CELL_TYPES[dim]:
+            raise ValueError(f"--cells {a.cells} is not a {dim}-D cell type; choose from {list(io.CELL_TYPES[dim])}")
+    if a.plot:
+        from .plotting import check_figure_path
+
+        check_figure_path(a.plot)
+    grid, _, _ = make_grid(n, domain, bc)  # bad n, domain or bc fail here, before any work
     show = a.progress == "on" or (a.progress == "auto" and sys.stderr.isatty())
     progress = None
     if show:
         from ._core import NewtonOptions
 
-        grid, _, _ = _make_grid(n, domain, bc)
         opt = NewtonOptions()
         opt.coarsest_cells = a.coarsest
-        sizes = _nested_sizes(grid, opt)
-        progress = _Progress(sys.stderr, sizes)
+        progress = _Progress(sys.stderr, _nested_sizes(grid, opt))
     try:
         m = solve(
             rho, n=n, domain=domain, bc=bc, rtol=a.rtol, max_iterations=a.max_iterations,
@@ -123,23 +158,14 @@ def _mesh(a) -> int:
     if a.out:
         io.save(m, a.out, cell_type=a.cells)
     if a.plot:
-        import matplotlib
+        from .plotting import save_mesh_picture
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from .plotting import plot_mesh
-
-        fig, ax = plt.subplots(figsize=(6, 6))
-        plot_mesh(m, ax=ax, every=max(1, m.shape[0] // 120))
-        ax.set_title(f"{a.density}: {m.shape[0]} x {m.shape[1]} nodes")
-        fig.savefig(a.plot, dpi=150, bbox_inches="tight")
-        plt.close(fig)
+        save_mesh_picture(m, a.plot, title=f"{a.density}: {' x '.join(str(v) for v in m.shape)} nodes")
     state = "converged" if m.converged else f"NOT converged ({m.status})"
     print(
-        f"{a.density} {m.shape[0]}x{m.shape[1]} bc={','.join(m.bc)}: {state}, "
+        f"{a.density} {'x'.join(str(v) for v in m.shape)} bc={','.join(m.bc)}: {state}, "
         f"{m.iterations} Newton steps on the finest grid, max|F| = {m.residual:.2e}, "
-        f"theta = {m.theta:.6g}, {m.seconds:.3f} s, min cell area = {m.min_cell_area:.3e}"
+        f"theta = {m.theta:.6g}, {m.seconds:.3f} s, min cell {'area' if dim == 2 else 'volume'} = {m.min_cell_area:.3e}"
         + (f", saved {a.out}" if a.out else "")
         + (f", plot {a.plot}" if a.plot else "")
     )
@@ -177,15 +203,16 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--alpha1", type=float, help="feature height (ring, blowup, sinusoid)")
     g.add_argument("--alpha2", type=float, help="feature sharpness (ring, blowup, sinusoid)")
     g.add_argument("--a", type=float, help="ring radius (ring)")
-    g.add_argument("--centre", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"), help="feature centre (ring, blowup)")
+    g.add_argument("--centre", type=float, nargs="+", metavar="X", help="feature centre, 2 or 3 numbers (ring, blowup); default the origin")
     g.add_argument("--alpha", type=float, help="shock height (shock, front)")
     g.add_argument("--beta", type=float, help="shock sharpness (shock, front); default alpha")
-    g.add_argument("--direction", type=int, nargs=2, metavar=("P", "Q"), help="lattice direction of the shock normal (shock)")
+    g.add_argument("--direction", type=int, nargs="+", metavar="P", help="lattice direction of the shock normal, 2 or 3 integers (shock); default all ones")
     g.add_argument("--amplitude", type=float, help="amplitude of the sine (sinusoid)")
     s = mp.add_argument_group("grid and solver")
-    s.add_argument("--n", type=int, nargs="+", default=[61], metavar="N", help="nodes per axis (one value, or NX NY); default 61")
-    s.add_argument("--bc", help="neumann, periodic, or a pair for x,y such as periodic,neumann")
-    s.add_argument("--domain", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"), help="the rectangle (default depends on --density)")
+    s.add_argument("--n", type=int, nargs="+", default=[61], metavar="N", help="nodes per axis: one value, or NX NY, or NX NY NZ; default 61")
+    s.add_argument("--dim", type=int, choices=[2, 3], default=2, help="dimension when neither --domain nor --n says (default 2)")
+    s.add_argument("--bc", help="neumann, periodic, or one per axis such as periodic,neumann")
+    s.add_argument("--domain", type=float, nargs="+", metavar="X0", help="the box: X0 X1 Y0 Y1 (2-D) or X0 X1 Y0 Y1 Z0 Z1 (3-D); default depends on --density")
     s.add_argument("--rtol", type=float, default=1e-10, help="target max |F| (default 1e-10)")
     s.add_argument("--max-iterations", type=int, default=50, help="Newton steps per grid (default 50)")
     s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
@@ -193,8 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--out", help="save the mesh: .npz (arrays), or any mesh format meshio writes "
                    "(.vtu, .xdmf, .msh, ...; needs pip install \"otmesh[io]\") with Q_s, rho, det J and "
                    "the equidistribution error as point data")
-    o.add_argument("--cells", choices=["quad", "triangle"], default="quad", help="cell type of mesh files (default quad)")
-    o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...)")
+    o.add_argument("--cells", choices=["quad", "triangle", "hexahedron", "tetra"], default=None,
+                   help="cell type of mesh files: quad (default) or triangle in 2-D, hexahedron (default) or tetra in 3-D")
+    o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...; 3-D: the middle z-slice with Q_s)")
     o.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
     tp = sub.add_parser(
         "tables",
@@ -252,6 +280,13 @@ def _bl(a) -> int:
         bar, eta = _bar(t / T, time.perf_counter() - t0)
         sys.stderr.write(f"\r{bar} t = {t:.4f} / {T:g}, step {steps:6d}, {eta}")
 
+    if a.frames:
+        import os
+
+        try:
+            os.makedirs(a.frames, exist_ok=True)
+        except OSError as e:
+            raise ValueError(f"--frames {a.frames!r}: cannot create the folder ({e.strerror})") from None
     snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
     r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing, alpha=a.alpha,
                snapshot_times=snaps, progress=progress if show else None)
@@ -262,23 +297,10 @@ def _bl(a) -> int:
     if a.frames:
         import os
 
-        import matplotlib
+        from .plotting import save_bl_frame
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from .plotting import plot_mesh
-
-        os.makedirs(a.frames, exist_ok=True)
         for k, s in enumerate(r.snapshots):
-            fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 5))
-            plot_mesh((s["x"], s["y"]), ax=ax0, linewidth=0.3)
-            pc = ax1.pcolormesh(s["x"], s["y"], s["u"], shading="flat", vmin=0, vmax=1)
-            fig.colorbar(pc, ax=ax1, label="u")
-            ax1.set_aspect("equal")
-            fig.suptitle(f"Buckley-Leverett, t = {s['t']:.3f}")
-            fig.savefig(os.path.join(a.frames, f"frame_{k:03d}.png"), dpi=80, bbox_inches="tight")
-            plt.close(fig)
+            save_bl_frame(s, os.path.join(a.frames, f"frame_{k:03d}.png"))
     kind = "uniform" if a.uniform else "adaptive"
     print(f"bl {kind} {a.n}x{a.n}: t = {r.t:.4g}, {r.pde_steps} PDE steps, {r.pma_steps} PMA steps, "
           f"{r.seconds:.2f} s, mass error {r.mass_error:.1e}, u in [{r.min_u:.2e}, {r.max_u:.12g}], "
@@ -327,8 +349,6 @@ def main(argv=None) -> int:
             return _figures(a)
         except ValueError as e:
             parser.exit(2, f"otmesh: error: {e}\n")
-    if len(a.n) not in (1, 2):
-        parser.error("--n takes one value or two (NX NY)")
     try:
         return _mesh(a)
     except (ValueError, TypeError, ImportError) as e:

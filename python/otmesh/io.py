@@ -1,6 +1,6 @@
 """Saving and loading results: ``.npz`` (plain arrays, no pickles) and, through meshio (the
-optional extra ``pip install "otmesh[io]"``), any mesh format meshio writes (VTU, XDMF, Gmsh, ...)
-as quadrilaterals or triangles with point data."""
+optional extra ``pip install "otmesh[io]"``), any mesh format meshio writes (VTU, XDMF, Gmsh, ...):
+quadrilaterals or triangles in 2-D, hexahedra or tetrahedra in 3-D, with point data."""
 
 from __future__ import annotations
 
@@ -12,31 +12,36 @@ __all__ = ["save_npz", "load_npz", "to_meshio", "write_mesh", "save", "check_pat
 
 
 def save_npz(result, path) -> str:
-    """Write a :class:`~otmesh.MeshResult` to ``path`` (``.npz``), returning the path.
+    """Write a mesh (:class:`~otmesh.MeshResult` or :class:`~otmesh.Mesh`) to ``path`` (``.npz``).
 
-    Arrays: x, y, xi, eta, phi (nx, ny, float64), history; scalars: theta, theta_h, residual,
-    iterations, converged, min_cell_area; strings: bc (two names), status. ``numpy.load`` reads
-    it back with ``allow_pickle=False``.
+    Arrays: x, y (and z in 3-D), the computational axes xi, eta (zeta), phi (all of the grid's
+    shape, float64), history; scalars: theta, theta_h, residual, iterations, converged,
+    min_cell_area; strings: bc (one name per axis), status. ``numpy.load`` reads it back with
+    ``allow_pickle=False``. Returns the path written.
     """
     path = os.fspath(path)
-    np.savez(
-        path,
-        x=result.x,
-        y=result.y,
-        xi=result.xi,
-        eta=result.eta,
+    names = ("x", "y", "z")[: result.dim]
+    axes = ("xi", "eta", "zeta")[: result.dim]
+    report = getattr(result, "report", None)
+    fields = {k: v for k, v in zip(names, result.nodes)}
+    fields.update({k: v for k, v in zip(axes, result.axes)})
+    fields.update(
         phi=result.phi,
         theta=np.float64(result.theta),
         theta_h=np.float64(result.theta_h),
-        residual=np.float64(result.residual),
-        iterations=np.int64(result.iterations),
-        history=result.history,
-        converged=np.bool_(result.converged),
         min_cell_area=np.float64(result.min_cell_area),
         bc=np.array(result.bc, dtype="U8"),
         domain=np.array(result.domain, dtype=np.float64),
-        status=np.array(result.status),
     )
+    if report is not None:
+        fields.update(
+            residual=np.float64(report.residual),
+            iterations=np.int64(report.iterations),
+            history=report.history,
+            converged=np.bool_(report.converged),
+            status=np.array(report.status),
+        )
+    np.savez(path, **fields)
     return path if path.endswith(".npz") else path + ".npz"
 
 
@@ -70,15 +75,43 @@ def _meshio():
     return meshio
 
 
-def _cells(nx: int, ny: int, cell_type: str) -> np.ndarray:
-    """Connectivity of the (nx-1) x (ny-1) grid cells, nodes numbered k = i * ny + j ("ij")."""
-    k = np.arange(nx * ny).reshape(nx, ny)
-    a, b, c, d = k[:-1, :-1], k[1:, :-1], k[1:, 1:], k[:-1, 1:]  # counter-clockwise
-    if cell_type == "quad":
-        return np.stack([a, b, c, d], axis=-1).reshape(-1, 4)
-    tri1 = np.stack([a, b, c], axis=-1).reshape(-1, 3)
-    tri2 = np.stack([a, c, d], axis=-1).reshape(-1, 3)
-    return np.concatenate([tri1, tri2])
+CELL_TYPES = {2: ("quad", "triangle"), 3: ("hexahedron", "tetra")}
+
+
+def _cells(*shape_and_type) -> np.ndarray:
+    """Connectivity of the grid's cells for ``_cells(nx, ny[, nz], cell_type)``, nodes numbered in
+    "ij" order (node (i, j[, k]) is ``np.ravel_multi_index``). Every cell is positively oriented on
+    the identity map: quads and triangles counter-clockwise; hexahedra in VTK order (the face
+    (i, j) counter-clockwise, then the one above it); tetrahedra six per hexahedron, along its
+    main diagonal (the Kuhn triangulation: the splitting matches across faces), each with
+    det(v1 - v0, v2 - v0, v3 - v0) > 0."""
+    *shape, cell_type = shape_and_type
+    k = np.arange(int(np.prod(shape))).reshape(shape)
+    if len(shape) == 2:
+        a, b, c, d = k[:-1, :-1], k[1:, :-1], k[1:, 1:], k[:-1, 1:]  # counter-clockwise
+        if cell_type == "quad":
+            return np.stack([a, b, c, d], axis=-1).reshape(-1, 4)
+        tri1 = np.stack([a, b, c], axis=-1).reshape(-1, 3)
+        tri2 = np.stack([a, c, d], axis=-1).reshape(-1, 3)
+        return np.concatenate([tri1, tri2])
+
+    def corner(bi, bj, bk):
+        return k[bi : k.shape[0] - 1 + bi, bj : k.shape[1] - 1 + bj, bk : k.shape[2] - 1 + bk]
+
+    if cell_type == "hexahedron":
+        order = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+        return np.stack([corner(*c) for c in order], axis=-1).reshape(-1, 8)
+    tets = []
+    for perm, sign in (((0, 1, 2), 1), ((1, 2, 0), 1), ((2, 0, 1), 1), ((0, 2, 1), -1), ((2, 1, 0), -1), ((1, 0, 2), -1)):
+        path = [(0, 0, 0)]
+        for axis in perm:
+            step = list(path[-1])
+            step[axis] = 1
+            path.append(tuple(step))
+        if sign < 0:  # an odd permutation reverses the orientation: swap two vertices
+            path[1], path[2] = path[2], path[1]
+        tets.append(np.stack([corner(*c) for c in path], axis=-1).reshape(-1, 4))
+    return np.concatenate(tets)
 
 
 def point_data(result) -> dict:
@@ -88,47 +121,93 @@ def point_data(result) -> dict:
     J = analysis.jacobian(result)
     return {
         "Q_s": analysis.skewness(J).ravel(),
-        "rho": result.density(result.x, result.y).ravel(),
-        "det_J": (J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]).ravel(),
+        "rho": result.density(*result.nodes).ravel(),
+        "det_J": np.linalg.det(J).ravel() if result.dim == 3 else (J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]).ravel(),
         "equidistribution_error": analysis.equidistribution_error(result).ravel(),
     }
 
 
-def to_meshio(result, cell_type: str = "quad", with_data: bool = True):
-    """A ``meshio.Mesh`` of the result: points (nx*ny, 3), z = 0, in "ij" order, quad or triangle cells
-    (each quad split along the diagonal from node (i, j) to (i+1, j+1)), and point data."""
-    from . import _checks
-
-    meshio = _meshio()
-    ct = _checks.choice(cell_type, "cell_type", ("quad", "triangle"))
-    nx, ny = result.x.shape
-    points = np.column_stack([result.x.ravel(), result.y.ravel(), np.zeros(result.x.size)])  # z = 0
-    return meshio.Mesh(points, [(ct, _cells(nx, ny, ct))], point_data=point_data(result) if with_data else {})
+def _simplex_measures(points: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Signed areas (triangles) or six times the volumes (tetrahedra) of simplices."""
+    P = points[cells]
+    E = P[:, 1:, :] - P[:, :1, :]
+    if cells.shape[1] == 3:
+        return E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0]
+    return np.linalg.det(E)
 
 
-def write_mesh(result, path, cell_type: str = "quad", file_format=None, with_data: bool = True) -> str:
-    """Write a result through meshio; the format comes from the suffix (.vtu, .xdmf, .msh, ...).
+def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True):
+    """A ``meshio.Mesh`` of a mesh: points (N, 3) in "ij" order (z = 0 in 2-D), cells, point data.
 
     Parameters
     ----------
-    result : MeshResult
+    result : Mesh or MeshResult
+    cell_type : str, optional
+        "quad" (default) or "triangle" in 2-D (each quad split along the diagonal from node (i, j)
+        to (i+1, j+1)); "hexahedron" (default) or "tetra" in 3-D (six per hexahedron).
+    with_data : bool
+        Attach Q_s, rho, det J and the equidistribution error as point data.
+    check : bool
+        Refuse (ValueError) a mesh with invalid cells: a quadrilateral or hexahedron with a
+        corner Jacobian <= 0, or a triangle or tetrahedron of non-positive measure. With
+        ``check=False`` such a mesh is converted with a TangledMeshWarning.
+    """
+    from . import _checks
+    from .analysis import TangledMeshWarning
+
+    meshio = _meshio()
+    dim = result.dim
+    ct = _checks.choice(cell_type or CELL_TYPES[dim][0], "cell_type", CELL_TYPES[dim])
+    points = np.column_stack([c.ravel() for c in result.nodes] + ([np.zeros(result.x.size)] if dim == 2 else []))
+    cells = _cells(*result.shape, ct)
+    if ct in ("quad", "hexahedron"):
+        bad = int(np.count_nonzero(~(result.corner_jacobians > 0)))
+    else:
+        bad = int(np.count_nonzero(~(_simplex_measures(points[:, :dim], cells) > 0)))
+    if bad:
+        msg = f"{bad} of {len(cells)} {ct} cells are not valid (inverted or with a corner Jacobian <= 0)"
+        if check:
+            raise ValueError(msg + "; pass check=False to write them anyway")
+        import warnings
+
+        warnings.warn(msg, TangledMeshWarning, stacklevel=2)
+    return meshio.Mesh(points, [(ct, cells)], point_data=point_data(result) if with_data else {})
+
+
+def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool = True, check: bool = True) -> str:
+    """Write a mesh through meshio; the format comes from the suffix (.vtu, .xdmf, .msh, ...).
+
+    Parameters
+    ----------
+    result : Mesh or MeshResult
     path : str or path-like
-    cell_type : "quad" or "triangle"
+    cell_type : str, optional
+        "quad" (default) or "triangle" in 2-D, "hexahedron" (default) or "tetra" in 3-D.
     file_format : str, optional
         A meshio format name, overriding the suffix.
     with_data : bool
         Write Q_s, rho, det J and the equidistribution error as point data.
+    check : bool
+        Refuse invalid cells (see :func:`to_meshio`).
 
     Returns
     -------
     str
         The path written.
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=9, domain=((-0.5, 0.5),) * 3)
+    >>> path = write_mesh(m, os.path.join(tempfile.mkdtemp(), "ring3d.vtu"))
+    >>> import meshio; back = meshio.read(path); back.cells[0].type, len(back.points)
+    ('hexahedron', 729)
     """
     meshio = _meshio()
     path = os.fspath(path)
     if file_format is None:
         check_path(path)
-    mesh = to_meshio(result, cell_type, with_data)
+    mesh = to_meshio(result, cell_type, with_data, check)
     if file_format is None and path.lower().endswith(".msh"):
         file_format = "gmsh22"  # Gmsh 2.2: what most readers take
     if file_format and file_format.startswith("gmsh"):
@@ -157,7 +236,7 @@ def check_path(path) -> str:
     return ext
 
 
-def save(result, path, cell_type: str = "quad") -> str:
+def save(result, path, cell_type=None) -> str:
     """``.npz`` via :func:`save_npz`, anything else via :func:`write_mesh` (used by ``otmesh mesh --out``)."""
     p = os.fspath(path)
     if p.lower().endswith(".npz"):

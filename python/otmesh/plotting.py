@@ -1,8 +1,9 @@
 """Matplotlib views of meshes and their geometry (the only module that imports matplotlib).
 
 Every function takes ``ax=`` (a new figure's axes when None) and returns the axes it drew on.
-Meshes are a :class:`~otmesh.MeshResult` or a pair of node arrays ``(x, y)`` of shape (nx, ny)
-(for instance ``otmesh.exact.radial(...).mesh(60)``).
+Meshes are a :class:`~otmesh.Mesh` / :class:`~otmesh.MeshResult` or a pair of node arrays
+``(x, y)`` of shape (nx, ny) (for instance ``otmesh.exact.radial(...).mesh(60)``); 3-D meshes are
+drawn one axis-aligned slice at a time (:func:`plot_slice`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ from .analysis import _is_result
 
 __all__ = [
     "plot_mesh",
+    "plot_slice",
+    "save_mesh_picture",
+    "check_figure_path",
     "plot_ellipses",
     "plot_field",
     "plot_eigen_comparison",
@@ -28,6 +32,7 @@ def _axes(ax, figsize=(6, 6)):
 
         _, ax = plt.subplots(figsize=figsize)
     return ax
+
 
 
 def _nodes(mesh):
@@ -139,7 +144,7 @@ def plot_ellipses(m, ax=None, *, every=4, scale=0.5, mask=None, color="r", linew
 
 _FIELDS = {
     "skewness": ("Q_s", lambda m: analysis.skewness(m)),
-    "rho": ("rho", lambda m: m.density(m.x, m.y)),
+    "rho": ("rho", lambda m: m.density(*m.nodes)),
     "detJ": ("det J", lambda m: np.linalg.det(analysis.jacobian(m))),
     "equidistribution": ("rho det J / theta - 1", lambda m: analysis.equidistribution_error(m)),
 }
@@ -246,3 +251,145 @@ def plot_R_inverse(lf, ax=None, *, which=1, periods=2, samples=2001):
     ax.set_ylabel(f"R{which}^-1")
     ax.set_title(f"theta{which} = {th:.6g}")
     return ax
+
+
+_AXIS = ("x", "y", "z")
+
+
+def _slice_of(m, axis: int, index):
+    """The node arrays of the computational slice ``index`` along ``axis`` of a 3-D mesh: the two
+    in-plane physical coordinates (u, v), the normal one, and the slicing tuple."""
+    if not _is_result(m) or m.dim != 3:
+        raise TypeError(f"plot_slice needs a 3-D Mesh, got {type(m).__name__}" + (f" of dimension {m.dim}" if _is_result(m) else ""))
+    if isinstance(axis, bool) or axis not in (0, 1, 2):
+        raise ValueError(f"axis must be 0, 1 or 2, got {axis!r}")
+    n = m.shape[axis]
+    k = n // 2 if index is None else int(index)
+    if not -n <= k < n:
+        raise ValueError(f"index {index} is outside the {n} nodes along axis {axis}")
+    k %= n
+    sl = tuple(k if a == axis else slice(None) for a in range(3))
+    inplane = [a for a in range(3) if a != axis]
+    return m.nodes[inplane[0]][sl], m.nodes[inplane[1]][sl], inplane, sl, k
+
+
+def plot_slice(m, axis: int = 2, index=None, ax=None, *, field="skewness", color="k", linewidth=0.4, every=1,
+               cmap="viridis", colorbar=True, zoom=None):
+    """A slice of a 3-D mesh: the grid lines of computational plane ``index`` along ``axis``
+    (drawn in its two in-plane physical coordinates) over a field on that plane.
+
+    Parameters
+    ----------
+    m : Mesh (3-D)
+    axis : 0, 1 or 2
+        The computational axis held fixed (2: a z-slice drawn in x, y).
+    index : int, optional
+        The node index along ``axis`` (default the middle one).
+    field : "skewness", "rho", "detJ", array of the mesh's shape, or None
+        What to colour the slice by (Q_s by default); None draws the lines only.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        With one LineCollection of the slice's grid lines (and a QuadMesh of the field).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=17, domain=((-0.5, 0.5),) * 3)
+    >>> ax = plot_slice(m, axis=2)
+    >>> len(ax.collections)
+    2
+    """
+    from matplotlib.collections import LineCollection
+
+    if int(every) < 1:
+        raise ValueError(f"every must be >= 1, got {every}")
+    u, v, inplane, sl, k = _slice_of(m, axis, index)
+    ax = _axes(ax)
+    if field is not None:
+        if isinstance(field, str):
+            if field not in _FIELDS:
+                raise ValueError(f"field {field!r} not recognised; choose from {list(_FIELDS)}")
+            label, f = _FIELDS[field]
+            vals = f(m)
+        else:
+            label, vals = "", np.asarray(field, dtype=np.float64)
+            if vals.shape != m.shape:
+                raise ValueError(f"field has shape {vals.shape}, the mesh has {m.shape} nodes")
+        pc = ax.pcolormesh(u, v, vals[sl], shading="gouraud", cmap=cmap)
+        if colorbar:
+            ax.figure.colorbar(pc, ax=ax, label=label)
+    lines = [np.column_stack([u[i, :], v[i, :]]) for i in range(0, u.shape[0], every)]
+    lines += [np.column_stack([u[:, j], v[:, j]]) for j in range(0, u.shape[1], every)]
+    ax.add_collection(LineCollection(lines, colors=color, linewidths=linewidth))
+    _window(ax, u, v, zoom)
+    ax.set_xlabel(_AXIS[inplane[0]])
+    ax.set_ylabel(_AXIS[inplane[1]])
+    ax.set_title(f"{_AXIS[axis]}-slice {k} of {m.shape[axis]}")
+    return ax
+
+
+def check_figure_path(path) -> str:
+    """Check before any work that matplotlib can write a picture to ``path`` (by its suffix).
+
+    Returns the format; ValueError naming the supported ones otherwise.
+
+    Examples
+    --------
+    >>> check_figure_path("mesh.png")
+    'png'
+    """
+    import os
+
+    from matplotlib.figure import Figure
+
+    fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower()
+    supported = Figure().canvas.get_supported_filetypes()
+    if fmt not in supported:
+        raise ValueError(f"cannot save a picture as {fmt!r}; use one of {sorted(supported)}")
+    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
+    if not os.path.isdir(folder):
+        raise ValueError(f"cannot save a picture to {path!r}: the folder {folder!r} does not exist")
+    return fmt
+
+
+def save_mesh_picture(m, path, title=None, dpi: int = 150) -> str:
+    """Save a picture of a mesh: the grid lines in 2-D, the middle z-slice with Q_s in 3-D.
+
+    Returns the path written (what ``otmesh mesh --plot`` does).
+    """
+    from matplotlib.figure import Figure
+
+    check_figure_path(path)
+    fig = Figure(figsize=(6, 6))
+    ax = fig.add_subplot()
+    if _is_result(m) and m.dim == 3:
+        plot_slice(m, axis=2, ax=ax, every=max(1, m.shape[0] // 120))
+    else:
+        plot_mesh(m, ax=ax, every=max(1, np.shape(_nodes(m)[0])[0] // 120))
+    if title:
+        ax.set_title(title)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return str(path)
+
+
+def figure(ncols: int = 1, size: float = 5.0, nrows: int = 1):
+    """A new figure (not registered with pyplot, so nothing needs closing) and its axes array."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(size * ncols + 0.6 * (ncols - 1), size * nrows))
+    axes = fig.subplots(nrows, ncols, squeeze=False)
+    return fig, axes.ravel()
+
+
+def save_bl_frame(snapshot: dict, path, dpi: int = 80) -> str:
+    """The mesh and the solution u of one Buckley-Leverett snapshot (``otmesh bl --frames``)."""
+    fig, (ax0, ax1) = figure(2, 5.0)
+    plot_mesh((snapshot["x"], snapshot["y"]), ax=ax0, linewidth=0.3)
+    pc = ax1.pcolormesh(snapshot["x"], snapshot["y"], snapshot["u"], shading="flat", vmin=0, vmax=1)
+    fig.colorbar(pc, ax=ax1, label="u")
+    ax1.set_aspect("equal")
+    fig.suptitle(f"Buckley-Leverett, t = {snapshot['t']:.3f}")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return str(path)
