@@ -29,7 +29,7 @@ def dct_poisson(f: np.ndarray, workers: int) -> np.ndarray:
     fh = scipy.fft.dctn(f, type=1, workers=workers)
     k0 = 2 - 2 * np.cos(np.pi * np.arange(n0) / (n0 - 1))
     k1 = 2 - 2 * np.cos(np.pi * np.arange(n1) / (n1 - 1))
-    lam = (k0[:, None] * (n0 - 1) ** 2 + k1[None, :] * (n1 - 1) ** 2)
+    lam = k0[:, None] * (n0 - 1) ** 2 + k1[None, :] * (n1 - 1) ** 2
     lam[0, 0] = 1.0
     fh /= lam
     fh[0, 0] = 0.0
@@ -56,11 +56,15 @@ def main(argv=None):
         "ring": otmesh.densities.ring(alpha1=10, alpha2=200, a=0.25),
         "blowup": otmesh.densities.blowup(alpha1=50, alpha2=100),
     }
-    print(f"# otmesh {otmesh.__version__} on {platform.machine()} {platform.processor() or ''}, "
-          f"Python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}")
+    print(
+        f"# otmesh {otmesh.__version__} on {platform.machine()} {platform.processor() or ''}, "
+        f"Python {platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}"
+    )
     print(f"# rtol {a.rtol:g}, median of {a.repeat}; WU = one DCT-I Neumann Poisson solve of the same size")
-    hdr = (f"{'density':8s} {'n':>5s} {'newton':>6s} {'krylov':>6s} {'seconds':>9s} {'s/node':>9s} "
-           f"{'WU1 s':>8s} {'ratio1':>7s} {'WU2 s':>8s} {'ratio2':>7s} {'max|F|':>8s} {'peakMB':>7s}")
+    hdr = (
+        f"{'density':8s} {'n':>5s} {'newton':>6s} {'krylov':>6s} {'seconds':>9s} {'s/node':>9s} "
+        f"{'WU1 s':>8s} {'ratio1':>7s} {'WU2 s':>8s} {'ratio2':>7s} {'max|F|':>8s} {'peakMB':>7s}"
+    )
     print(hdr)
     for name in a.density:
         rho = dens[name]
@@ -74,9 +78,11 @@ def main(argv=None):
             )
             peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
             flag = "" if m.converged else f"  ({m.status})"
-            print(f"{name:8s} {n:5d} {m.iterations:6d} {m.krylov_iterations:6d} {sec:9.4f} {sec / n**2:9.2e} "
-                  f"{wu1:8.4f} {sec / wu1:7.1f} {wu2:8.4f} {sec / wu2:7.1f} {m.residual:8.1e} {peak:7.0f}{flag}",
-                  flush=True)
+            print(
+                f"{name:8s} {n:5d} {m.iterations:6d} {m.krylov_iterations:6d} {sec:9.4f} {sec / n**2:9.2e} "
+                f"{wu1:8.4f} {sec / wu1:7.1f} {wu2:8.4f} {sec / wu2:7.1f} {m.residual:8.1e} {peak:7.0f}{flag}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

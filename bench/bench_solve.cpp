@@ -71,23 +71,37 @@ int main(int argc, char** argv) {
     bool verbose = false;
     for (int a = 1; a < argc; ++a) {
         auto arg = [&](const char* name) { return std::strcmp(argv[a], name) == 0 && a + 1 < argc; };
-        if (arg("--density")) which = argv[++a];
-        else if (arg("--dim")) dim = std::atoi(argv[++a]);
-        else if (arg("--n")) ns = parse_list(argv[++a]);
-        else if (arg("--repeat")) repeat = std::atoi(argv[++a]);
-        else if (arg("--rtol")) opt.rtol = std::atof(argv[++a]);
-        else if (arg("--pre")) opt.multigrid.pre_smooth = std::atoi(argv[++a]);
-        else if (arg("--post")) opt.multigrid.post_smooth = std::atoi(argv[++a]);
-        else if (arg("--cycle")) opt.multigrid.cycle = std::atoi(argv[++a]);
-        else if (arg("--restart")) opt.krylov.restart = std::atoi(argv[++a]);
-        else if (arg("--coarsest")) opt.coarsest_cells = std::atoi(argv[++a]);
-        else if (arg("--coarse-rtol")) opt.coarse_rtol = std::atof(argv[++a]);
-        else if (std::strcmp(argv[a], "--no-nested") == 0) opt.nested = false;
-        else if (std::strcmp(argv[a], "--verbose") == 0) verbose = true;
+        if (arg("--density"))
+            which = argv[++a];
+        else if (arg("--dim"))
+            dim = std::atoi(argv[++a]);
+        else if (arg("--n"))
+            ns = parse_list(argv[++a]);
+        else if (arg("--repeat"))
+            repeat = std::atoi(argv[++a]);
+        else if (arg("--rtol"))
+            opt.rtol = std::atof(argv[++a]);
+        else if (arg("--pre"))
+            opt.multigrid.pre_smooth = std::atoi(argv[++a]);
+        else if (arg("--post"))
+            opt.multigrid.post_smooth = std::atoi(argv[++a]);
+        else if (arg("--cycle"))
+            opt.multigrid.cycle = std::atoi(argv[++a]);
+        else if (arg("--restart"))
+            opt.krylov.restart = std::atoi(argv[++a]);
+        else if (arg("--coarsest"))
+            opt.coarsest_cells = std::atoi(argv[++a]);
+        else if (arg("--coarse-rtol"))
+            opt.coarse_rtol = std::atof(argv[++a]);
+        else if (std::strcmp(argv[a], "--no-nested") == 0)
+            opt.nested = false;
+        else if (std::strcmp(argv[a], "--verbose") == 0)
+            verbose = true;
         else if (std::strcmp(argv[a], "--help") == 0) {
-            std::printf("usage: otmesh-bench [--dim 2|3] [--density ring|blowup|both] [--n 65,129] [--repeat R]\n"
-                        "                    [--rtol T] [--pre K] [--post K] [--cycle 1|2] [--restart M]\n"
-                        "                    [--coarsest C] [--coarse-rtol T] [--no-nested] [--verbose]\n");
+            std::printf(
+                "usage: otmesh-bench [--dim 2|3] [--density ring|blowup|both] [--n 65,129] [--repeat R]\n"
+                "                    [--rtol T] [--pre K] [--post K] [--cycle 1|2] [--restart M]\n"
+                "                    [--coarsest C] [--coarse-rtol T] [--no-nested] [--verbose]\n");
             return 0;
         } else {
             std::fprintf(stderr, "otmesh-bench: unknown argument %s (try --help)\n", argv[a]);

@@ -2,7 +2,6 @@ import numpy as np
 import pytest
 
 
-
 def assert_untangled(m):
     """Every solve the tests run must return an untangled mesh: every cell valid (all its corner
     Jacobians > 0, which implies a positive signed area or volume)."""

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import otmesh
+from conftest import observed_orders
 from otmesh import analysis as A
 from otmesh import densities as D
 from otmesh import exact
-from conftest import observed_orders
 
 CUBE = ((-0.5, 0.5),) * 3
 BOX = ((0.0, 1.0), (0.0, 0.7), (0.0, 1.3))  # non-cubic
@@ -60,7 +60,13 @@ def _shock_map(xi, L, alpha, beta):
     """The 1-D periodic map of rho(s) = 1 + alpha sum_k sech^2(beta (s/L - 1/2 - k)) on [0, L]:
     rho is symmetric about L/2, so x(0) = 0 and C(x) = theta xi with C(x) = int_0^x rho."""
     ks = np.arange(-3, 4)  # beta >= 8: images further away change C by < 1e-20
-    C = lambda x: x + alpha * L / beta * np.sum(np.tanh(beta * (x[..., None] / L - 0.5 - ks)) - np.tanh(beta * (-0.5 - ks)), axis=-1)
+    C = lambda x: (
+        x
+        + alpha
+        * L
+        / beta
+        * np.sum(np.tanh(beta * (x[..., None] / L - 0.5 - ks)) - np.tanh(beta * (-0.5 - ks)), axis=-1)
+    )
     theta = float(C(np.array([L]))[0]) / L
     return _inverse(C, theta * xi, 0.0, L)
 
@@ -69,12 +75,17 @@ def _product_errors(bc):
     """Max-norm node errors of a separable product density on three grids halving h."""
     params = [(3.0, 12.0, 0.45), (2.0, 10.0, 0.4), (4.0, 9.0, 0.7)]  # (alpha, beta, centre) per axis
     if bc == "neumann":
-        factors = [D.front(al, be, normal=tuple(float(a == k) for a in range(3)), offset=c) for k, (al, be, c) in enumerate(params)]
+        factors = [
+            D.front(al, be, normal=tuple(float(a == k) for a in range(3)), offset=c)
+            for k, (al, be, c) in enumerate(params)
+        ]
         exact_maps = [lambda xi, k=k: _front_map(xi, *BOX[k], *params[k]) for k in range(3)]
     else:
         periods = [hi - lo for lo, hi in BOX]
-        factors = [D.linear_shock(al, be, direction=tuple(int(a == k) for a in range(3)), offset=0.5, period=periods)
-                   for k, (al, be, _) in enumerate(params)]
+        factors = [
+            D.linear_shock(al, be, direction=tuple(int(a == k) for a in range(3)), offset=0.5, period=periods)
+            for k, (al, be, _) in enumerate(params)
+        ]
         exact_maps = [lambda xi, k=k: _shock_map(xi, periods[k], *params[k][:2]) for k in range(3)]
     rho = D.product(*factors)
     errs = []
@@ -145,8 +156,8 @@ def test_theta_is_the_quadrature_of_rho(ring3d):
     from scipy.integrate import quad
 
     f = lambda R: 4 * math.pi * R * R / math.cosh(200 * (R * R - 0.0625)) ** 2
-    I, err = quad(f, 0, 0.5, points=[0.25], limit=200, epsabs=1e-14)
-    theta = 1 + 10 * I
+    integral, err = quad(f, 0, 0.5, points=[0.25], limit=200, epsabs=1e-14)
+    theta = 1 + 10 * integral
     # Gauss quadrature on the adapted cells (which resolve the layer): measured 7e-8 relative at
     # 65^3 (1.5e-5 at 33^3)
     assert ring3d.theta == pytest.approx(theta, rel=1e-6), (ring3d.theta, theta)
@@ -182,8 +193,13 @@ def test_permuting_the_axes_permutes_the_mesh():
 def test_densities_in_3d():
     pts = np.random.default_rng(0).random((3, 500)) - 0.5
     h = 1e-6
-    for rho in (D.ring(10, 50, 0.2, centre=(0.1, 0.0, -0.1)), D.blowup(5, 30), D.front(3, 10, (1, 2, 2), 0.1),
-                D.linear_shock(4, 8, direction=(1, 0, 1)), D.product(D.front(2, 5, (1, 0, 0)), D.ring(3, 20, 0.1))):
+    for rho in (
+        D.ring(10, 50, 0.2, centre=(0.1, 0.0, -0.1)),
+        D.blowup(5, 30),
+        D.front(3, 10, (1, 2, 2), 0.1),
+        D.linear_shock(4, 8, direction=(1, 0, 1)),
+        D.product(D.front(2, 5, (1, 0, 0)), D.ring(3, 20, 0.1)),
+    ):
         g = rho.gradient(*pts)
         for a in range(3):
             e = np.zeros(3)
@@ -338,12 +354,37 @@ def test_cli_3d(tmp_path):
 
     meshio = pytest.importorskip("meshio")
     out = tmp_path / "ring3d.vtu"
-    r = subprocess.run([sys.executable, "-m", "otmesh", "mesh", "--n", "17", "17", "17", "--domain", "-0.5", "0.5",
-                        "-0.5", "0.5", "-0.5", "0.5", "--out", str(out), "--plot", str(tmp_path / "s.png")],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "otmesh",
+            "mesh",
+            "--n",
+            "17",
+            "17",
+            "17",
+            "--domain",
+            "-0.5",
+            "0.5",
+            "-0.5",
+            "0.5",
+            "-0.5",
+            "0.5",
+            "--out",
+            str(out),
+            "--plot",
+            str(tmp_path / "s.png"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert "17x17x17" in r.stdout and "converged" in r.stdout
     assert meshio.read(out).cells[0].type == "hexahedron" and (tmp_path / "s.png").stat().st_size > 1000
-    r = subprocess.run([sys.executable, "-m", "otmesh", "mesh", "--n", "17", "17", "--domain", "0", "1", "0", "1", "0", "1"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "otmesh", "mesh", "--n", "17", "17", "--domain", "0", "1", "0", "1", "0", "1"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "--n takes one value or 3" in r.stderr and "Traceback" not in r.stderr

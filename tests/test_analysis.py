@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import otmesh
+from conftest import SQUARE, observed_orders
 from otmesh import analysis as A
 from otmesh import exact
-from conftest import SQUARE, observed_orders
 
 RING = otmesh.densities.ring(10, 200, 0.25)
 
@@ -39,7 +39,9 @@ def test_skewness_at_least_one_and_self_alignment(ring_meshes):
     m = ring_meshes[1]
     q = A.skewness(m)
     assert q.min() >= 1 - 1e-14  # (s1/s2 + s2/s1)/2 >= 1
-    assert q.max() == pytest.approx(0.5 * (lambda a: a.sigma1 / a.sigma2 + a.sigma2 / a.sigma1)(A.singular_values(m)).max(), rel=1e-12)
+    assert q.max() == pytest.approx(
+        0.5 * (lambda a: a.sigma1 / a.sigma2 + a.sigma2 / a.sigma1)(A.singular_values(m)).max(), rel=1e-12
+    )
     # Q_a of the mesh against its own metric: J^T M J = theta I exactly, so Q_a = 1 (`eqal4a`)
     qa = A.alignment(m, A.metric_tensor(m))
     assert np.max(np.abs(qa - 1)) < 1e-12

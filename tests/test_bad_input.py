@@ -83,8 +83,7 @@ def test_bad_density_parameters():
 def test_non_convergence_raises_with_history():
     rho = D.ring(10, 200, 0.25)
     with pytest.raises(otmesh.ConvergenceError) as e:
-        otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False,
-                     continuation=False)
+        otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False, continuation=False)
     assert len(e.value.history) >= 2 and e.value.history[-1] > 1e-10
     assert e.value.result is not None and not e.value.result.converged
     assert e.value.result.min_cell_area > 0  # even the failed iterate is untangled
@@ -92,8 +91,9 @@ def test_non_convergence_raises_with_history():
 
 def test_check_false_returns_unconverged_result():
     rho = D.ring(10, 200, 0.25)
-    m = otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False,
-                     continuation=False, check=False)
+    m = otmesh.solve(
+        rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)), max_iterations=1, nested=False, continuation=False, check=False
+    )
     assert not m.converged and m.status != "converged" and m.residual > 1e-10
     assert m.min_cell_area > 0
 

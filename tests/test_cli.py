@@ -12,8 +12,25 @@ def run(*args):
 
 def test_mesh_command_saves_and_plots(tmp_path):
     out, png = tmp_path / "ring.npz", tmp_path / "ring.png"
-    r = run("mesh", "--density", "ring", "--alpha1", "10", "--alpha2", "200", "--a", "0.25",
-            "--n", "60", "--bc", "neumann", "--out", str(out), "--plot", str(png))
+    r = run(
+        "mesh",
+        "--density",
+        "ring",
+        "--alpha1",
+        "10",
+        "--alpha2",
+        "200",
+        "--a",
+        "0.25",
+        "--n",
+        "60",
+        "--bc",
+        "neumann",
+        "--out",
+        str(out),
+        "--plot",
+        str(png),
+    )
     assert r.returncode == 0, r.stderr
     assert "converged" in r.stdout and "min cell area" in r.stdout and "Newton steps" in r.stdout
     f = np.load(out, allow_pickle=False)

@@ -19,12 +19,16 @@ def sech2(z):
 @pytest.mark.parametrize(
     "rho, formula",
     [
-        (D.ring(10, 200, 0.25, centre=(0.1, -0.05)),
-         lambda x, y: 1 + 10 * sech2(200 * ((x - 0.1) ** 2 + (y + 0.05) ** 2 - 0.0625))),
+        (
+            D.ring(10, 200, 0.25, centre=(0.1, -0.05)),
+            lambda x, y: 1 + 10 * sech2(200 * ((x - 0.1) ** 2 + (y + 0.05) ** 2 - 0.0625)),
+        ),
         (D.sinusoid(20, 100), lambda x, y: 1 + 20 * sech2(100 * (y - 0.2 * np.sin(2 * np.pi * (x + 0.5))))),
         (D.front(5, 30, normal=(3, 4), offset=0.1), lambda x, y: 1 + 5 * sech2(30 * (0.6 * x + 0.8 * y - 0.1))),
-        (D.linear_shock(50, direction=(1, 1)),
-         lambda x, y: 1 + 50 * sum(sech2(50 * (x + y - k)) for k in range(-3, 4))),
+        (
+            D.linear_shock(50, direction=(1, 1)),
+            lambda x, y: 1 + 50 * sum(sech2(50 * (x + y - k)) for k in range(-3, 4)),
+        ),
     ],
 )
 def test_values_and_gradients(rho, formula):

@@ -5,8 +5,16 @@ import importlib
 
 import pytest
 
-MODULES = ["otmesh", "otmesh.densities", "otmesh.analysis", "otmesh.moving", "otmesh.exact",
-           "otmesh.exact.linear", "otmesh.exact.radial", "otmesh.exact.profiles"]
+MODULES = [
+    "otmesh",
+    "otmesh.densities",
+    "otmesh.analysis",
+    "otmesh.moving",
+    "otmesh.exact",
+    "otmesh.exact.linear",
+    "otmesh.exact.radial",
+    "otmesh.exact.profiles",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

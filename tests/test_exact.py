@@ -42,8 +42,10 @@ def test_neumann_front_second_order(kind):
     if kind == "builtin":
         rho = otmesh.densities.front(alpha, beta, normal=(1, 0), offset=0.5)
     else:
+
         def rho(x, y):
             return 1 + alpha / np.cosh(beta * (x - 0.5)) ** 2  # gradient by finite differences
+
     errors = []
     for cells in (64, 128, 256):  # at 32 cells the front (width 1/40) is still pre-asymptotic
         m = otmesh.solve(rho, n=cells + 1, domain=UNIT, bc="neumann")
@@ -64,7 +66,8 @@ def test_mixed_bc_rectangle_matches_1d_map():
     for cells in (64, 128):
         m = otmesh.solve(
             otmesh.densities.front(alpha, beta, normal=(0, 1), offset=0.5),
-            n=(cells + 1, cells + 1 + cells // 2), domain=((0.0, 2.0), (0.0, 1.0)),
+            n=(cells + 1, cells + 1 + cells // 2),
+            domain=((0.0, 2.0), (0.0, 1.0)),
             bc=("periodic", "neumann"),
         )
         assert_untangled(m)

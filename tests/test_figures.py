@@ -7,9 +7,24 @@ import pytest
 
 from otmesh.figures import CAPTIONS, FIGURES, make_figures
 
-LABELS = ["fig1:map", "R1", "shocke1", "shocke3", "meshapprox_0", "meshapprox_025", "meshapprox3_025",
-          "ringmesh3PMA", "blowupPMA", "mesh6", "metrics_example6b", "sinemesh", "qs_sin",
-          "blmesh", "blmesh2", "BL_lin_zoom"]
+LABELS = [
+    "fig1:map",
+    "R1",
+    "shocke1",
+    "shocke3",
+    "meshapprox_0",
+    "meshapprox_025",
+    "meshapprox3_025",
+    "ringmesh3PMA",
+    "blowupPMA",
+    "mesh6",
+    "metrics_example6b",
+    "sinemesh",
+    "qs_sin",
+    "blmesh",
+    "blmesh2",
+    "BL_lin_zoom",
+]
 
 
 def test_every_label_of_the_issue_has_a_figure_and_caption():
@@ -19,7 +34,7 @@ def test_every_label_of_the_issue_has_a_figure_and_caption():
 def test_make_figures_writes_pngs_and_index(tmp_path):
     done = make_figures(str(tmp_path), log=lambda s: None, dpi=50)
     assert list(done) == list(FIGURES)
-    for label, d in done.items():
+    for d in done.values():
         png = tmp_path / d["file"]
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 2000
     index = (tmp_path / "index.md").read_text()
@@ -36,10 +51,16 @@ def test_make_figures_writes_pngs_and_index(tmp_path):
 
 
 def test_cli_figures_only_and_errors(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "otmesh", "figures", "--out", str(tmp_path), "--only", "R1"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "otmesh", "figures", "--out", str(tmp_path), "--only", "R1"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "R1.png").exists() and (tmp_path / "index.md").exists()
-    r = subprocess.run([sys.executable, "-m", "otmesh", "figures", "--out", str(tmp_path), "--only", "nope"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "otmesh", "figures", "--out", str(tmp_path), "--only", "nope"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "not recognised" in r.stderr

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import otmesh
-from otmesh import io
 from conftest import SQUARE
+from otmesh import io
 
 meshio = pytest.importorskip("meshio")
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import otmesh
-from otmesh import exact
 from conftest import UNIT, assert_untangled
+from otmesh import exact
 
 SQ2 = math.sqrt(2.0)
 
@@ -116,7 +116,9 @@ def test_paper_values_of_section_3_2(shock1, shocks2):
     # 3.2.2's four regions at the exact rho values: 15.31 (printed truncated: exact 15.316), 9.19, 1.57, 1.13
     q1 = [float(shocks2.rho1(v)) for v in (0.0, L / 2)]
     q2 = [float(shocks2.rho2(v)) for v in (0.0, L / 2)]
-    qs = lambda i, j: 0.5 * (shocks2.theta1 * q2[j] / (shocks2.theta2 * q1[i]) + shocks2.theta2 * q1[i] / (shocks2.theta1 * q2[j]))
+    qs = lambda i, j: (
+        0.5 * (shocks2.theta1 * q2[j] / (shocks2.theta2 * q1[i]) + shocks2.theta2 * q1[i] / (shocks2.theta1 * q2[j]))
+    )
     assert math.floor(qs(0, 1) * 100) / 100 == 15.31
     assert round(qs(1, 0), 2) == 9.19 and round(qs(0, 0), 2) == 1.57 and round(qs(1, 1), 2) == 1.13
 

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 import otmesh
+from conftest import SQUARE, UNIT, observed_orders
 from otmesh import buckley_leverett as bl
 from otmesh.conservation import ConservationLaw, cell_averages
 from otmesh.errors import MovingMeshError
 from otmesh.moving import PMA, smooth
-from conftest import SQUARE, UNIT, observed_orders
 
 RING = otmesh.densities.ring(10, 200, 0.25)
 
@@ -55,7 +55,9 @@ def test_pma_refuses_a_tangling_step_and_keeps_its_state():
 def test_pma_bad_density():
     pma = PMA(17, UNIT)
     pma.step(lambda x, y: 1 + x, 0.01)
-    with pytest.raises(MovingMeshError, match=r"PMA step 2: rho must be finite and > 0.*rho = -1.0 at node \(0, 0\)") as e:
+    with pytest.raises(
+        MovingMeshError, match=r"PMA step 2: rho must be finite and > 0.*rho = -1.0 at node \(0, 0\)"
+    ) as e:
         pma.step(lambda x, y: np.where((x < 1e-9) & (y < 1e-9), -1.0, 1.0), 0.01)
     assert e.value.step == 2 and e.value.value == -1.0 and pma.steps == 1
     with pytest.raises(MovingMeshError, match=r"rho has shape \(3, 3\)"):
@@ -165,8 +167,11 @@ def test_bl_bad_input():
 
 def test_cli_bl(tmp_path):
     out = tmp_path / "bl.npz"
-    r = subprocess.run([sys.executable, "-m", "otmesh", "bl", "--n", "16", "--t-end", "0.02", "--out", str(out)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "otmesh", "bl", "--n", "16", "--t-end", "0.02", "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     f = np.load(out)
     assert f["x"].shape == (17, 17) and f["u"].shape == (16, 16) and float(f["t"]) == pytest.approx(0.02)

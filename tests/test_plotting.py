@@ -10,8 +10,8 @@ from matplotlib.collections import LineCollection, QuadMesh  # noqa: E402
 from matplotlib.patches import Ellipse  # noqa: E402
 
 import otmesh  # noqa: E402
-from otmesh import analysis, exact, plotting, prediction  # noqa: E402
 from conftest import SQUARE  # noqa: E402
+from otmesh import analysis, exact, plotting, prediction  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import otmesh
+from conftest import SQUARE, UNIT
 from otmesh import exact, prediction
 from otmesh.examples import sinusoid_example, sinusoid_psi
-from conftest import SQUARE, UNIT
 
 
 @pytest.fixture(scope="module")

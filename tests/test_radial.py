@@ -70,14 +70,15 @@ def test_integral_form_radMA2nd_against_quadrature(dim, a1, a2, a):
     from scipy.integrate import quad
 
     sol = exact.radial(exact.rho_sech(a1, a2, a), 0.5, 0.5, dim=dim)
+
     def rho(s):  # sech^2 z = 4 e^{-2|z|} / (1 + e^{-2|z|})^2, no overflow
         e = np.exp(-2 * abs(a2 * (s * s - a * a)))
         return (1 + a1 * 4 * e / (1 + e) ** 2) * s ** (dim - 1)
 
     for r in (0.05, 0.2, 0.27, 0.3, 0.45, 0.5):
         R = float(sol.R(r))
-        I = quad(rho, 0, R, points=[a] if 0 < a < R else None, epsabs=0, epsrel=1e-13, limit=500)[0]
-        assert I == pytest.approx(sol.theta * r**dim / dim, rel=1e-11)
+        integral = quad(rho, 0, R, points=[a] if 0 < a < R else None, epsabs=0, epsrel=1e-13, limit=500)[0]
+        assert integral == pytest.approx(sol.theta * r**dim / dim, rel=1e-11)
 
 
 def test_dim_1_is_the_1d_equidistribution_of_section_3():
@@ -149,9 +150,7 @@ def test_outer_asymptotics_hold_away_from_the_feature_only():
 def test_paper_numbers_of_section_4_3():
     # theta and Q_s at the boundary for r* = R* = 1/2 (`theteqn`, `boundthet`), to the printed digits
     th = {}
-    for (a1, a2, a), (theta_p, qsb_p) in zip(
-        PAPER_CASES, [(1.2, 61 / 60), (3.0, 5 / 3), (1.4, 1.05), (5.0, 2.6)]
-    ):
+    for (a1, a2, a), (theta_p, qsb_p) in zip(PAPER_CASES, [(1.2, 61 / 60), (3.0, 5 / 3), (1.4, 1.05), (5.0, 2.6)]):
         sol = exact.radial(exact.rho_sech(a1, a2, a), 0.5, 0.5)
         th[(a1, a2, a)] = sol
         assert round(sol.theta, 1) == theta_p
@@ -228,8 +227,8 @@ def test_leaf_mesh_is_the_image_of_the_square():
 def test_callable_profile_and_errors():
     # a Gaussian bump by callable: theta from the closed form of int (1 + A e^{-s^2/w^2}) s ds
     A, w = 4.0, 0.1
-    sol = exact.radial(lambda s: 1 + A * np.exp(-(s / w) ** 2), 0.5, 0.5)
-    expect = (0.25 + A * w * w * (1 - math.exp(-(0.5 / w) ** 2))) / 0.25
+    sol = exact.radial(lambda s: 1 + A * np.exp(-((s / w) ** 2)), 0.5, 0.5)
+    expect = (0.25 + A * w * w * (1 - math.exp(-((0.5 / w) ** 2)))) / 0.25
     assert sol.theta == pytest.approx(expect, rel=1e-14)
     with pytest.raises(ValueError, match="r_star must be > 0"):
         exact.radial(exact.rho_sech(10, 200), r_star=0.0)

@@ -19,9 +19,16 @@ def test_rows_cover_the_paper_and_agree_where_the_paper_is_exact():
     rows = {(r["section"], r["quantity"]): r for r in paper_tables()}
     find = lambda sec, text: [r for (s, q), r in rows.items() if s == sec and text in q]
     # section 3.2: theta = 3, Q_s 8.529 / 1.667; theta2 = 1.8, the four regions 15.31 9.19 1.57 1.13
-    for sec, text in [("3.2.1", "theta"), ("3.2.1", "Q_s within the shock"), ("3.2.1", "Q_s outside"),
-                      ("3.2.2", "theta2"), ("3.2.2", "region 1"), ("3.2.2", "region 2"),
-                      ("3.2.2", "region 3"), ("3.2.2", "region 4")]:
+    for sec, text in [
+        ("3.2.1", "theta"),
+        ("3.2.1", "Q_s within the shock"),
+        ("3.2.1", "Q_s outside"),
+        ("3.2.2", "theta2"),
+        ("3.2.2", "region 1"),
+        ("3.2.2", "region 2"),
+        ("3.2.2", "region 3"),
+        ("3.2.2", "region 4"),
+    ]:
         hits = find(sec, text)
         assert hits and all(r["agrees"] for r in hits), (sec, text, hits)
     # section 4.3: theta and Q_s at the boundary for both a and both (alpha1, alpha2)
@@ -47,4 +54,6 @@ def test_cli_tables_text_and_json():
     r = subprocess.run([sys.executable, "-m", "otmesh", "tables", "--json"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     rows = json.loads(r.stdout)
-    assert len(rows) >= 30 and {"section", "quantity", "paper", "exact", "approximation", "agrees", "verdict"} <= set(rows[0])
+    assert len(rows) >= 30 and {"section", "quantity", "paper", "exact", "approximation", "agrees", "verdict"} <= set(
+        rows[0]
+    )

@@ -61,10 +61,9 @@ void otmesh_bind::bind_exact(py::module_& m) {
             py::arg("s").noconvert(), "rho at a 1-D float64 array of points.");
     py::class_<SechProfile, Profile, std::shared_ptr<SechProfile>>(m, "SechProfile")
         .def(py::init<double, double, double>(), py::arg("alpha1"), py::arg("alpha2"), py::arg("a"));
-    py::class_<PeriodicSechProfile, Profile, std::shared_ptr<PeriodicSechProfile>>(
-        m, "PeriodicSechProfile")
-        .def(py::init<double, double, double, double>(), py::arg("amplitude"), py::arg("alpha"),
-             py::arg("period"), py::arg("offset"));
+    py::class_<PeriodicSechProfile, Profile, std::shared_ptr<PeriodicSechProfile>>(m, "PeriodicSechProfile")
+        .def(py::init<double, double, double, double>(), py::arg("amplitude"), py::arg("alpha"), py::arg("period"),
+             py::arg("offset"));
     py::class_<PyCallableProfile, Profile, std::shared_ptr<PyCallableProfile>>(m, "CallableProfile")
         .def(py::init<py::function>(), py::arg("function"));
 
@@ -79,14 +78,13 @@ void otmesh_bind::bind_exact(py::module_& m) {
         .def(py::init([](std::shared_ptr<Profile> p, int dim, double end, CumulativeOptions o) {
                  return Cumulative(p, dim, end, o);
              }),
-             py::arg("profile"), py::arg("dim"), py::arg("end"), py::arg("options") = CumulativeOptions{},
-             py::call_guard<py::gil_scoped_release>())
+             py::arg("profile"), py::arg("dim"), py::arg("end"),
+             py::arg_v("options", CumulativeOptions{}, "CumulativeOptions()"), py::call_guard<py::gil_scoped_release>())
         .def_property_readonly("end", &Cumulative::end)
         .def_property_readonly("total", &Cumulative::total)
         .def_property_readonly("panels", &Cumulative::panels)
-        .def_property_readonly("edges", [](const Cumulative& c) {
-            return CArray(py::ssize_t(c.edges().size()), c.edges().data());
-        })
+        .def_property_readonly(
+            "edges", [](const Cumulative& c) { return CArray(py::ssize_t(c.edges().size()), c.edges().data()); })
         .def("extend", &Cumulative::extend, py::arg("end"), py::call_guard<py::gil_scoped_release>())
         .def(
             "value",
@@ -108,14 +106,14 @@ void otmesh_bind::bind_exact(py::module_& m) {
             py::arg("c").noconvert(), "R with C(R) = c.");
 
     py::class_<RadialMap>(m, "RadialMap")
-        .def(py::init([](std::shared_ptr<Profile> p, int dim, double rs, double Rs,
-                         CumulativeOptions o) { return RadialMap(p, dim, rs, Rs, o); }),
+        .def(py::init([](std::shared_ptr<Profile> p, int dim, double rs, double Rs, CumulativeOptions o) {
+                 return RadialMap(p, dim, rs, Rs, o);
+             }),
              py::arg("profile"), py::arg("dim"), py::arg("r_star"), py::arg("R_star"),
-             py::arg("options") = CumulativeOptions{}, py::call_guard<py::gil_scoped_release>())
+             py::arg_v("options", CumulativeOptions{}, "CumulativeOptions()"), py::call_guard<py::gil_scoped_release>())
         .def_property_readonly("theta", &RadialMap::theta)
         .def_property_readonly("dim", &RadialMap::dim)
-        .def_property_readonly("cumulative", &RadialMap::cumulative,
-                               py::return_value_policy::reference_internal)
+        .def_property_readonly("cumulative", &RadialMap::cumulative, py::return_value_policy::reference_internal)
         .def(
             "map",
             [](RadialMap& rm, CArray r) {

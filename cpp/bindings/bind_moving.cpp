@@ -31,21 +31,23 @@ CArray array2(py::ssize_t n0, py::ssize_t n1, const double* src) {
 template <int D>
 void bind_pma_dim(py::module_& m, const char* name) {
     py::class_<PMA<D>>(m, name)
-        .def(py::init<const Grid<D>&, PMAOptions>(), py::arg("grid"), py::arg("options") = PMAOptions{})
+        .def(py::init<const Grid<D>&, PMAOptions>(), py::arg("grid"),
+             py::arg_v("options", PMAOptions{}, "PMAOptions()"))
         .def_property_readonly("grid", &PMA<D>::grid)
-        .def("nodes",
-             [](const PMA<D>& p) {
-                 const auto shape = otmesh_bind::full_shape(p.grid());
-                 std::vector<CArray> X;
-                 std::array<double*, D> ptr{};
-                 for (int a = 0; a < D; ++a) {
-                     X.emplace_back(shape);
-                     ptr[std::size_t(a)] = X.back().mutable_data();
-                 }
-                 map_geometry<D>(p.layout(), p.phi().data(), ptr, nullptr);
-                 return py::tuple(py::cast(X));
-             },
-             "The physical nodes: a tuple of D full-grid arrays.")
+        .def(
+            "nodes",
+            [](const PMA<D>& p) {
+                const auto shape = otmesh_bind::full_shape(p.grid());
+                std::vector<CArray> X;
+                std::array<double*, D> ptr{};
+                for (int a = 0; a < D; ++a) {
+                    X.emplace_back(shape);
+                    ptr[std::size_t(a)] = X.back().mutable_data();
+                }
+                map_geometry<D>(p.layout(), p.phi().data(), ptr, nullptr);
+                return py::tuple(py::cast(X));
+            },
+            "The physical nodes: a tuple of D full-grid arrays.")
         .def_property(
             "phi", [](const PMA<D>& p) { return CArray(py::ssize_t(p.phi().size()), p.phi().data()); },
             [](PMA<D>& p, CArray v) {
@@ -89,9 +91,13 @@ void otmesh_bind::bind_moving(py::module_& m) {
         .def_property(
             "solver", [](const PMAOptions& o) { return o.solver == PMASolver::Transform ? "transform" : "multigrid"; },
             [](PMAOptions& o, const std::string& v) {
-                if (v == "transform") o.solver = PMASolver::Transform;
-                else if (v == "multigrid") o.solver = PMASolver::Multigrid;
-                else throw std::invalid_argument("PMA solver '" + v + "' not recognised; choose from ['transform', 'multigrid']");
+                if (v == "transform")
+                    o.solver = PMASolver::Transform;
+                else if (v == "multigrid")
+                    o.solver = PMASolver::Multigrid;
+                else
+                    throw std::invalid_argument("PMA solver '" + v +
+                                                "' not recognised; choose from ['transform', 'multigrid']");
             })
         .def_readwrite("multigrid", &PMAOptions::multigrid)
         .def_readwrite("krylov", &PMAOptions::krylov);
@@ -130,13 +136,14 @@ void otmesh_bind::bind_moving(py::module_& m) {
 
     py::class_<MovingFV>(m, "MovingFV")
         .def(py::init<int, int, FVOptions>(), py::arg("ncx"), py::arg("ncy"), py::arg("options"))
-        .def("set_mesh",
-             [](MovingFV& s, CArray X, CArray Y) {
-                 require_shape2(X, s.ncx() + 1, s.ncy() + 1, "x");
-                 require_shape2(Y, s.ncx() + 1, s.ncy() + 1, "y");
-                 s.set_mesh(X.data(), Y.data());
-             },
-             py::arg("x").noconvert(), py::arg("y").noconvert())
+        .def(
+            "set_mesh",
+            [](MovingFV& s, CArray X, CArray Y) {
+                require_shape2(X, s.ncx() + 1, s.ncy() + 1, "x");
+                require_shape2(Y, s.ncx() + 1, s.ncy() + 1, "y");
+                s.set_mesh(X.data(), Y.data());
+            },
+            py::arg("x").noconvert(), py::arg("y").noconvert())
         .def_property(
             "u", [](const MovingFV& s) { return array2(s.ncx(), s.ncy(), s.u().data()); },
             [](MovingFV& s, CArray u) {

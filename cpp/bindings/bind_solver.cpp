@@ -90,8 +90,9 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readonly("converged", &LevelReport::converged)
         .def_readonly("skipped", &LevelReport::skipped)
         .def("__repr__", [](const LevelReport& r) {
-            return "LevelReport(nodes=" + otmesh_bind::shape_text(r.nodes) + ", newton_iterations=" +
-                   std::to_string(r.newton_iterations) + ", krylov_iterations=" + std::to_string(r.krylov_iterations) +
+            return "LevelReport(nodes=" + otmesh_bind::shape_text(r.nodes) +
+                   ", newton_iterations=" + std::to_string(r.newton_iterations) +
+                   ", krylov_iterations=" + std::to_string(r.krylov_iterations) +
                    ", continuation_steps=" + std::to_string(r.continuation_steps) +
                    ", converged=" + (r.converged ? "True" : "False") + (r.skipped ? ", skipped=True" : "") + ")";
         });

@@ -60,8 +60,7 @@ Cumulative::Cumulative(ProfilePtr profile, int dim, double R_end, CumulativeOpti
     if (dim < 1) throw std::invalid_argument("cumulative: dim must be >= 1");
     if (!(R_end > 0.0) || !std::isfinite(R_end))
         throw std::invalid_argument("cumulative: the interval end must be finite and > 0");
-    if (opt_.degree < 4 || opt_.degree > 256)
-        throw std::invalid_argument("cumulative: degree must be in [4, 256]");
+    if (opt_.degree < 4 || opt_.degree > 256) throw std::invalid_argument("cumulative: degree must be in [4, 256]");
     if (opt_.initial_panels < 1) throw std::invalid_argument("cumulative: initial_panels >= 1");
     edges_.push_back(0.0);
     cum_.push_back(0.0);
@@ -123,24 +122,21 @@ void Cumulative::add_panels(double lo, double hi) {
                 const std::size_t base = off + xs.size();
                 for (std::size_t j = 0; j < xs.size(); ++j) {
                     double h = 0.0;
-                    for (std::size_t i = 0; i < m; ++i)
-                        h += gl_w[i] * rho[base + j * m + i] * ipow(gl_t[i], d - 1);
+                    for (std::size_t i = 0; i < m; ++i) h += gl_w[i] * rho[base + j * m + i] * ipow(gl_t[i], d - 1);
                     vals[j] = h;
                 }
                 off = base + xs.size() * m;
                 P.F = chebyshev::coefficients(vals);
                 P.dF = chebyshev::derivative(P.F);
             } else {
-                for (std::size_t j = 0; j < xs.size(); ++j)
-                    vals[j] = rho[off + j] * ipow(c + hw * xs[j], d - 1);
+                for (std::size_t j = 0; j < xs.size(); ++j) vals[j] = rho[off + j] * ipow(c + hw * xs[j], d - 1);
                 off += xs.size();
                 auto g = chebyshev::coefficients(vals);
                 tail = relative_tail(g);
                 P.F = chebyshev::antiderivative(g);
                 P.dF = std::move(g);
             }
-            const bool tiny = (b - a) <= 64.0 * std::numeric_limits<double>::epsilon() *
-                                             std::max(1.0, std::fabs(b));
+            const bool tiny = (b - a) <= 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(b));
             if (tiny || resolved(tail, parent_tail, xs.size(), opt_.tolerance)) {
                 done.push_back(std::move(P));
             } else {
@@ -217,10 +213,12 @@ double Cumulative::inverse_on(std::size_t k, double c) const {
         f_and_df(R, f, df);
         // at the rounding level of the target, or of R itself times the slope, no further step
         // can improve R
-        if (std::fabs(f) <=
-            4.0 * std::numeric_limits<double>::epsilon() * (std::fabs(target) + df * std::fabs(R)))
+        if (std::fabs(f) <= 4.0 * std::numeric_limits<double>::epsilon() * (std::fabs(target) + df * std::fabs(R)))
             return R;
-        if (f > 0.0) hi = R; else lo = R;
+        if (f > 0.0)
+            hi = R;
+        else
+            lo = R;
         double Rn = (df > 0.0) ? R - f / df : 0.5 * (lo + hi);
         if (!(Rn > lo && Rn < hi)) Rn = 0.5 * (lo + hi);
         const double step = std::fabs(Rn - R);
@@ -234,8 +232,7 @@ double Cumulative::inverse_on(std::size_t k, double c) const {
 
 void Cumulative::value(std::size_t n, const double* R, double* C) const {
 #pragma omp parallel for schedule(static) if (std::ptrdiff_t(n) > kParallelMin)
-    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i)
-        C[i] = value_on(panel_of_point(R[i]), R[i]);
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) C[i] = value_on(panel_of_point(R[i]), R[i]);
 }
 
 void Cumulative::inverse(std::size_t n, const double* c, double* R) const {

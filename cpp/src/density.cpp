@@ -84,7 +84,8 @@ void RingDensity::evaluate(std::size_t n, int d, const double* x, double* rho, d
             rho[k] = 1.0 + alpha1_ * s2;
             if (grad) {
                 const double g = -4.0 * alpha1_ * alpha2_ * s2 * t;  // d rho / d(R^2) times 2
-                for (int a = 0; a < dd; ++a) grad[std::size_t(k) * std::size_t(dd) + std::size_t(a)] = g * (p[a] - c[a]);
+                for (int a = 0; a < dd; ++a)
+                    grad[std::size_t(k) * std::size_t(dd) + std::size_t(a)] = g * (p[a] - c[a]);
             }
         }
     });
@@ -130,7 +131,8 @@ void FrontDensity::evaluate(std::size_t n, int d, const double* x, double* rho, 
             }
             rho[k] = 1.0 + alpha_ * f;
             if (grad)
-                for (int a = 0; a < dd; ++a) grad[std::size_t(k) * std::size_t(dd) + std::size_t(a)] = alpha_ * df * nv[a];
+                for (int a = 0; a < dd; ++a)
+                    grad[std::size_t(k) * std::size_t(dd) + std::size_t(a)] = alpha_ * df * nv[a];
         }
     });
 }
@@ -165,8 +167,7 @@ void ProductDensity::evaluate(std::size_t n, int d, const double* x, double* rho
     }
 }
 
-SinusoidDensity::SinusoidDensity(double alpha1, double alpha2, double amplitude, double period, double shift,
-                                 double y0)
+SinusoidDensity::SinusoidDensity(double alpha1, double alpha2, double amplitude, double period, double shift, double y0)
     : alpha1_(alpha1), alpha2_(alpha2), amplitude_(amplitude), k_(0.0), shift_(shift), y0_(y0) {
     for (double v : {alpha1, alpha2, amplitude, period, shift, y0}) require_finite(v, "sinusoid parameters");
     if (!(alpha1 > -1.0)) throw std::invalid_argument("sinusoid: alpha1 must be > -1");

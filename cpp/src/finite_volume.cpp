@@ -13,8 +13,7 @@ namespace {
 inline double norm2(double x, double y) { return std::sqrt(x * x + y * y); }
 
 /// Signed area of the quadrilateral (p0, p1, p2, p3) (counter-clockwise positive).
-inline double quad_area(double x0, double y0, double x1, double y1, double x2, double y2, double x3,
-                        double y3) {
+inline double quad_area(double x0, double y0, double x1, double y1, double x2, double y2, double x3, double y3) {
     return 0.5 * ((x2 - x0) * (y3 - y1) - (x3 - x1) * (y2 - y0));
 }
 
@@ -38,8 +37,8 @@ MovingFV::MovingFV(int ncx, int ncy, FVOptions options) : ncx_(ncx), ncy_(ncy), 
     geometry(X_.data(), Y_.data(), area_, cx_, cy_);
 }
 
-void MovingFV::geometry(const double* X, const double* Y, std::vector<double>& area,
-                        std::vector<double>& cx, std::vector<double>& cy) const {
+void MovingFV::geometry(const double* X, const double* Y, std::vector<double>& area, std::vector<double>& cx,
+                        std::vector<double>& cy) const {
     const std::size_t nc = std::size_t(ncx_) * ncy_;
     area.resize(nc);
     cx.resize(nc);
@@ -127,8 +126,10 @@ void MovingFV::gradients(const std::vector<double>& u, std::vector<double>& gx, 
                 const std::size_t s0 = p[q], t0 = p[(q + 1) % 4];
                 const double mx = 0.5 * (X_[s0] + X_[t0]) - cx_[k], my = 0.5 * (Y_[s0] + Y_[t0]) - cy_[k];
                 const double d = g1 * mx + g2 * my;
-                if (d > 0) phi = std::min(phi, (hi - u[k]) / d);
-                else if (d < 0) phi = std::min(phi, (lo - u[k]) / d);
+                if (d > 0)
+                    phi = std::min(phi, (hi - u[k]) / d);
+                else if (d < 0)
+                    phi = std::min(phi, (lo - u[k]) / d);
             }
             phi = std::max(phi, 0.0);
             (*lx)[k] = phi * g1;
@@ -136,8 +137,7 @@ void MovingFV::gradients(const std::vector<double>& u, std::vector<double>& gx, 
         }
 }
 
-void MovingFV::bounds(const std::vector<double>& u, std::vector<double>& lo,
-                      std::vector<double>& hi) const {
+void MovingFV::bounds(const std::vector<double>& u, std::vector<double>& lo, std::vector<double>& hi) const {
     lo = u;
     hi = u;
 #pragma omp parallel for schedule(static) if (ncx_ * ncy_ > 4096)
@@ -159,7 +159,10 @@ void MovingFV::limit_and_apply(std::vector<double>& m, const std::vector<double>
     const std::size_t nc = m.size();
     std::vector<double> Pp(nc, 0.0), Pm(nc, 0.0), Rp(nc, 1.0), Rm(nc, 1.0);
     auto gain = [&](std::size_t k, double v) {
-        if (v > 0) Pp[k] += v; else Pm[k] += v;
+        if (v > 0)
+            Pp[k] += v;
+        else
+            Pm[k] += v;
     };
     for (int i = 1; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
@@ -255,8 +258,8 @@ double MovingFV::euler_stage(const std::vector<double>& u, double dt, std::vecto
     std::vector<double> Ax(std::size_t(ncx_ + 1) * ncy_, 0.0), Ay(std::size_t(ncx_) * (ncy_ + 1), 0.0);
     double boundary = 0.0;
     // one face: nodes a -> b, normal nA (length |e|) from L to R; returns (low, high) masses L -> R
-    auto face = [&](std::size_t L, std::size_t R, std::size_t a, std::size_t b, double nAx, double nAy,
-                    double& low, double& high) {
+    auto face = [&](std::size_t L, std::size_t R, std::size_t a, std::size_t b, double nAx, double nAy, double& low,
+                    double& high) {
         const double len = norm2(nAx, nAy), nx = nAx / len, ny = nAy / len;
         const double uL = u[L], uR = u[R];
         double fL, gL, fR, gR;
@@ -355,8 +358,8 @@ FVStepInfo MovingFV::step(double dt) {
     if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("MovingFV: dt must be finite and > 0");
     if (dt > info.max_dt * (1.0 + 1e-12)) {
         std::ostringstream msg;
-        msg << "MovingFV: dt = " << dt << " exceeds the step bound max_dt = " << info.max_dt
-            << " (CFL " << opt_.cfl << " of the monotone first-order scheme on this mesh)";
+        msg << "MovingFV: dt = " << dt << " exceeds the step bound max_dt = " << info.max_dt << " (CFL " << opt_.cfl
+            << " of the monotone first-order scheme on this mesh)";
         throw std::domain_error(msg.str());
     }
     std::vector<double> u1, u2;
@@ -387,22 +390,20 @@ int MovingFV::remap(const double* Xn, const double* Yn) {
     const std::size_t nn = X_.size(), nc = u_.size();
     const std::vector<double> X0 = X_, Y0 = Y_;
     // swept area of each interior face over the whole motion, as loss of the losing cell
-    auto swept = [&](const double* Xa, const double* Ya, const double* Xb, const double* Yb,
-                     std::vector<double>& sx, std::vector<double>& sy) {
+    auto swept = [&](const double* Xa, const double* Ya, const double* Xb, const double* Yb, std::vector<double>& sx,
+                     std::vector<double>& sy) {
         sx.assign(std::size_t(ncx_ + 1) * ncy_, 0.0);
         sy.assign(std::size_t(ncx_) * (ncy_ + 1), 0.0);
         for (int i = 1; i < ncx_; ++i)
             for (int j = 0; j < ncy_; ++j) {
                 const std::size_t a = node(i, j), b = node(i, j + 1);
                 // x-face: a -> b along +eta, normal to the right; swept area in +n is -S
-                sx[std::size_t(i) * ncy_ + j] =
-                    -quad_area(Xa[a], Ya[a], Xa[b], Ya[b], Xb[b], Yb[b], Xb[a], Yb[a]);
+                sx[std::size_t(i) * ncy_ + j] = -quad_area(Xa[a], Ya[a], Xa[b], Ya[b], Xb[b], Yb[b], Xb[a], Yb[a]);
             }
         for (int i = 0; i < ncx_; ++i)
             for (int j = 1; j < ncy_; ++j) {
                 const std::size_t a = node(i, j), b = node(i + 1, j);
-                sy[std::size_t(i) * (ncy_ + 1) + j] =
-                    quad_area(Xa[a], Ya[a], Xa[b], Ya[b], Xb[b], Yb[b], Xb[a], Yb[a]);
+                sy[std::size_t(i) * (ncy_ + 1) + j] = quad_area(Xa[a], Ya[a], Xa[b], Ya[b], Xb[b], Yb[b], Xb[a], Yb[a]);
             }
     };
     std::vector<double> sx, sy;
@@ -411,12 +412,18 @@ int MovingFV::remap(const double* Xn, const double* Yn) {
     for (int i = 1; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
             const double s = sx[std::size_t(i) * ncy_ + j];  // L gains s, R loses s
-            if (s > 0) loss[cell(i, j)] += s; else loss[cell(i - 1, j)] -= s;
+            if (s > 0)
+                loss[cell(i, j)] += s;
+            else
+                loss[cell(i - 1, j)] -= s;
         }
     for (int i = 0; i < ncx_; ++i)
         for (int j = 1; j < ncy_; ++j) {
             const double s = sy[std::size_t(i) * (ncy_ + 1) + j];
-            if (s > 0) loss[cell(i, j)] += s; else loss[cell(i, j - 1)] -= s;
+            if (s > 0)
+                loss[cell(i, j)] += s;
+            else
+                loss[cell(i, j - 1)] -= s;
         }
     double worst = 0.0;
     for (std::size_t k = 0; k < nc; ++k) worst = std::max(worst, loss[k] / area_[k]);
@@ -502,14 +509,14 @@ void MovingFV::diffuse(double dt) {
     for (int i = 1; i < ncx_; ++i)
         for (int j = 0; j < ncy_; ++j) {
             const std::size_t a = node(i, j), b = node(i, j + 1), L = cell(i - 1, j), R = cell(i, j);
-            Tx[std::size_t(i) * ncy_ + j] = opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) /
-                                             norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+            Tx[std::size_t(i) * ncy_ + j] =
+                opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) / norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
         }
     for (int i = 0; i < ncx_; ++i)
         for (int j = 1; j < ncy_; ++j) {
             const std::size_t a = node(i, j), b = node(i + 1, j), L = cell(i, j - 1), R = cell(i, j);
-            Ty[std::size_t(i) * (ncy_ + 1) + j] = opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) /
-                                                   norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
+            Ty[std::size_t(i) * (ncy_ + 1) + j] =
+                opt_.mu * norm2(X_[b] - X_[a], Y_[b] - Y_[a]) / norm2(cx_[R] - cx_[L], cy_[R] - cy_[L]);
         }
     // y = L v (the two-point Laplacian's flux divergence, sum T (v_K - v_N))
     auto lap = [&](const std::vector<double>& v, std::vector<double>& y) {

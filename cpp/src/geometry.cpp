@@ -16,8 +16,7 @@ inline double det_columns(const double (&e)[D][D]) {
     if constexpr (D == 2) {
         return e[0][0] * e[1][1] - e[0][1] * e[1][0];
     } else {
-        return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-               e[1][0] * (e[0][1] * e[2][2] - e[0][2] * e[2][1]) +
+        return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[1][0] * (e[0][1] * e[2][2] - e[0][2] * e[2][1]) +
                e[2][0] * (e[0][1] * e[1][2] - e[0][2] * e[1][1]);
     }
 }
@@ -114,7 +113,8 @@ CellCheck check_cells(const Layout<D>& lay, const double* points) {
     double min_corner = std::numeric_limits<double>::infinity();
     std::size_t invalid = 0;
     const std::ptrdiff_t nl = std::ptrdiff_t(lay.lines());
-#pragma omp parallel for schedule(static) reduction(min : min_corner) reduction(+ : invalid) if (lay.size() > detail::kParallelWork)
+#pragma omp parallel for schedule(static) reduction(min : min_corner) \
+    reduction(+ : invalid) if (lay.size() > detail::kParallelWork)
     for (std::ptrdiff_t L = 0; L < nl; ++L) {
         const double* line = points + std::size_t(L) * std::size_t(ml) * D;
         const double* nb[2][D];  // neighbouring lines along axes a < D - 1 (side 0: -, 1: +)
@@ -128,8 +128,8 @@ CellCheck check_cells(const Layout<D>& lay, const double* points) {
                 const int step = side ? 1 : -1;
                 has[side][a] = per || (i + step >= 0 && i + step < ax.m());
                 shift[side][a] = per && (i + step < 0 || i + step >= ax.m()) ? step * ax.length() : 0.0;
-                nb[side][a] = points + lay.line_neighbour(std::size_t(L), qc + step * line_step<D>(a)) *
-                                           std::size_t(ml) * D;
+                nb[side][a] =
+                    points + lay.line_neighbour(std::size_t(L), qc + step * line_step<D>(a)) * std::size_t(ml) * D;
             }
         }
         // the 2^D corner Jacobians at a node from its edge vectors e[side][a]
@@ -351,11 +351,11 @@ double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X
     return total;
 }
 
-#define OTMESH_GEOMETRY(D)                                                                               \
-    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);               \
-    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                \
-    template CellCheck check_cells<D>(const Layout<D>&, const double*);                           \
-    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*); \
+#define OTMESH_GEOMETRY(D)                                                                                  \
+    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                   \
+    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                    \
+    template CellCheck check_cells<D>(const Layout<D>&, const double*);                                     \
+    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);  \
     template void map_geometry<D>(const Layout<D>&, const double*, const std::array<double*, D>&, double*); \
     template double integrate_density<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&);
 OTMESH_GEOMETRY(2)

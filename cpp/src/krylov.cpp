@@ -70,7 +70,8 @@ KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vect
     while (res.iterations < opt.max_iterations) {
         A(x.data(), r.data());
 #pragma omp parallel for schedule(static) if (n > std::size_t(kParallelMin))
-        for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) r[std::size_t(k)] = b[std::size_t(k)] - r[std::size_t(k)];
+        for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k)
+            r[std::size_t(k)] = b[std::size_t(k)] - r[std::size_t(k)];
         double beta = std::sqrt(dot(r, r));
         res.relative_residual = beta / bnorm;
         if (res.relative_residual <= rtol) {

@@ -44,7 +44,8 @@ Layout<D>::Layout(const Grid<D>& g) : grid_(g) {
                 const int d = rest % 3;
                 rest /= 3;
                 const int i = line_index(L, a);
-                idx += std::size_t(nb_[std::size_t(a)][std::size_t(d)][std::size_t(i)]) * (stride_[std::size_t(a)] / ml);
+                idx +=
+                    std::size_t(nb_[std::size_t(a)][std::size_t(d)][std::size_t(i)]) * (stride_[std::size_t(a)] / ml);
             }
             line_nb_[L * std::size_t(kLineOffsets) + std::size_t(q)] = idx;
         }
@@ -132,8 +133,8 @@ void Layout<D>::points_to_full(const double* points, const std::array<double*, D
     for (int a = 0; a < D; ++a) period[std::size_t(a)] = grid_.axis(a).length();
     for_each_full<D>(grid_, stride_, [&](std::size_t k, std::size_t ku, unsigned wrapped) {
         for (int a = 0; a < D; ++a)
-            full[std::size_t(a)][k] = points[ku * std::size_t(D) + std::size_t(a)] +
-                                      ((wrapped >> a) & 1u ? period[std::size_t(a)] : 0.0);
+            full[std::size_t(a)][k] =
+                points[ku * std::size_t(D) + std::size_t(a)] + ((wrapped >> a) & 1u ? period[std::size_t(a)] : 0.0);
     });
 }
 

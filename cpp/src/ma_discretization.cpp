@@ -35,8 +35,7 @@ void check_density_values(const MAState<D>& st, std::size_t n) {
     }
     if (bad) {
         std::ostringstream os;
-        os << "density is not finite and positive at " << bad << " of " << n
-           << " evaluation points; first at x = (";
+        os << "density is not finite and positive at " << bad << " of " << n << " evaluation points; first at x = (";
         for (int a = 0; a < D; ++a) os << (a ? ", " : "") << st.x[first * D + std::size_t(a)];
         os << ") with value " << st.rho[first];
         throw std::invalid_argument(os.str());
@@ -213,8 +212,10 @@ OTMESH_KERNEL void newton_apply_line(const Layout<D>& lay, std::size_t L, const 
                 if constexpr (z > x) {
                     constexpr int sx = pow3(D - 2 - x);
                     auto at = [&](int px, int pz) {
-                        if constexpr (z == D - 1) return ln[qc + px * sx][pz > 0 ? jp : jm];
-                        else return ln[qc + px * sx + pz * pow3(D - 2 - z)][j];
+                        if constexpr (z == D - 1)
+                            return ln[qc + px * sx][pz > 0 ? jp : jm];
+                        else
+                            return ln[qc + px * sx + pz * pow3(D - 2 - z)][j];
                     };
                     const double mixed = ((at(1, 1) - at(1, -1)) - (at(-1, 1) - at(-1, -1))) * i4h[x][z];
                     sum += 2.0 * a[sym_index(D, x, z)][j] * mixed;

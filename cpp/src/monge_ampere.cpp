@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,12 +16,18 @@ namespace otmesh {
 
 std::string to_string(SolveStatus s) {
     switch (s) {
-        case SolveStatus::Converged: return "converged";
-        case SolveStatus::MaxIterations: return "max_iterations";
-        case SolveStatus::LineSearchFailed: return "line_search_failed";
-        case SolveStatus::ContinuationFailed: return "continuation_failed";
-        case SolveStatus::NotAdmissible: return "not_admissible";
-        case SolveStatus::Stagnated: return "stagnated";
+        case SolveStatus::Converged:
+            return "converged";
+        case SolveStatus::MaxIterations:
+            return "max_iterations";
+        case SolveStatus::LineSearchFailed:
+            return "line_search_failed";
+        case SolveStatus::ContinuationFailed:
+            return "continuation_failed";
+        case SolveStatus::NotAdmissible:
+            return "not_admissible";
+        case SolveStatus::Stagnated:
+            return "stagnated";
     }
     return "unknown";
 }
@@ -95,7 +101,13 @@ class LevelSolver {
 public:
     LevelSolver(const Grid<D>& g, const Density& rho, const NewtonOptions& opt, int level, int nlevels,
                 const NewtonCallback& cb)
-        : g_(g), disc_(g, rho), opt_(opt), level_(level), nlevels_(nlevels), cb_(cb), w_(g.weights()),
+        : g_(g),
+          disc_(g, rho),
+          opt_(opt),
+          level_(level),
+          nlevels_(nlevels),
+          cb_(cb),
+          w_(g.weights()),
           volume_(g.volume()) {}
 
     struct Outcome {
@@ -106,8 +118,7 @@ public:
 
     /// Newton from (phi, s) at strength t to max |F| <= tol within maxit steps. On return
     /// (phi, s) hold the last accepted iterate.
-    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit,
-                   Vector* history) {
+    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history) {
         Outcome out;
         disc_.evaluate(phi.data(), true, st_);
         if (!st_.admissible) {
@@ -272,9 +283,8 @@ private:
 template <int D>
 MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
                                         const NewtonCallback& cb) {
-    if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 ||
-        opt.continuation_newton < 1 || !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) ||
-        !(opt.forcing_max < 1.0))
+    if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 || opt.continuation_newton < 1 ||
+        !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) || !(opt.forcing_max < 1.0))
         throw std::invalid_argument("Newton options out of range");
     require_dimension(rho, D);
     const std::vector<Grid<D>> grids = nested_grids(grid, opt);
@@ -308,7 +318,8 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
             o = solver.newton(phi, s, 1.0, tol, std::min(opt.max_iterations, 2 * opt.continuation_newton), hist);
         }
         rep.newton_iterations += o.iterations;
-        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated && opt.max_continuation_steps > 0) {
+        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
+            opt.max_continuation_steps > 0) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0)
             Vector cphi = filled(g.size(), 0.0), save;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s;
@@ -415,11 +426,11 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
     return res;
 }
 
-#define OTMESH_SOLVER(D)                                                                                   \
-    template struct MongeAmpereResult<D>;                                                                  \
+#define OTMESH_SOLVER(D)                                                                                      \
+    template struct MongeAmpereResult<D>;                                                                     \
     template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&, \
-                                                        const NewtonCallback&);                            \
-    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                   \
+                                                        const NewtonCallback&);                               \
+    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                      \
     template std::size_t solver_memory_estimate<D>(const Grid<D>&, const NewtonOptions&);
 OTMESH_SOLVER(2)
 OTMESH_SOLVER(3)

@@ -13,8 +13,8 @@ struct Multigrid<D, T>::Level {
     const Stencil<D, T>* A = nullptr;   ///< this level's operator (level 0: the caller's).
     Stencil<D, T> own;                  ///< storage for coarse operators.
     std::unique_ptr<Transfer<D>> down;  ///< to the next coarser level.
-    Vector inv_diag;       ///< 1 / diagonal, for the smoother.
-    Vector r, bc, xc;      ///< work space.
+    Vector inv_diag;                    ///< 1 / diagonal, for the smoother.
+    Vector r, bc, xc;                   ///< work space.
 };
 
 template <int D, class T>

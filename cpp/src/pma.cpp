@@ -104,8 +104,7 @@ struct PMA<D>::Transform {
 };
 
 template <int D>
-PMA<D>::PMA(const Grid<D>& grid, PMAOptions options)
-    : layout_(std::make_shared<const Layout<D>>(grid)), opt_(options) {
+PMA<D>::PMA(const Grid<D>& grid, PMAOptions options) : layout_(std::make_shared<const Layout<D>>(grid)), opt_(options) {
     if (!(opt_.eps > 0.0) || !std::isfinite(opt_.eps)) throw std::invalid_argument("PMA: eps must be > 0");
     if (!(opt_.gamma >= 0.0) || !std::isfinite(opt_.gamma)) throw std::invalid_argument("PMA: gamma must be >= 0");
     if (opt_.solver == PMASolver::Multigrid) {

@@ -19,8 +19,7 @@ void require_finite(double v, const char* what) {
 
 }  // namespace
 
-SechProfile::SechProfile(double alpha1, double alpha2, double a)
-    : alpha1_(alpha1), alpha2_(alpha2), a2_(a * a) {
+SechProfile::SechProfile(double alpha1, double alpha2, double a) : alpha1_(alpha1), alpha2_(alpha2), a2_(a * a) {
     for (double v : {alpha1, alpha2, a}) require_finite(v, "rho_sech parameters");
     if (!(alpha1 > -1.0)) throw std::invalid_argument("rho_sech: alpha1 must be > -1 so rho > 0");
     if (!(alpha2 >= 0.0)) throw std::invalid_argument("rho_sech: alpha2 must be >= 0");
@@ -30,8 +29,7 @@ void SechProfile::evaluate(std::size_t n, const double* s, double* rho) const {
     for (std::size_t k = 0; k < n; ++k) rho[k] = 1.0 + alpha1_ * sech2(alpha2_ * (s[k] * s[k] - a2_));
 }
 
-PeriodicSechProfile::PeriodicSechProfile(double amplitude, double alpha, double period,
-                                         double offset)
+PeriodicSechProfile::PeriodicSechProfile(double amplitude, double alpha, double period, double offset)
     : amplitude_(amplitude), alpha_(alpha), period_(period), offset_(offset) {
     for (double v : {amplitude, alpha, period, offset}) require_finite(v, "shock parameters");
     if (!(amplitude > -1.0)) throw std::invalid_argument("shock: amplitude must be > -1 so rho > 0");

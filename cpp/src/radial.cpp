@@ -7,8 +7,7 @@
 
 namespace otmesh {
 
-RadialMap::RadialMap(ProfilePtr profile, int dim, double r_star, double R_star,
-                     CumulativeOptions options)
+RadialMap::RadialMap(ProfilePtr profile, int dim, double r_star, double R_star, CumulativeOptions options)
     : cumulative_(std::move(profile), dim, R_star, options),  // checks dim and R_star
       r_star_(r_star),
       R_star_(R_star) {

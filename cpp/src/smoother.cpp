@@ -84,7 +84,8 @@ void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* 
     });
 }
 
-#define OTMESH_GS(D, T) template void gauss_seidel<D, T>(const Stencil<D, T>&, const double*, const double*, double*, bool);
+#define OTMESH_GS(D, T) \
+    template void gauss_seidel<D, T>(const Stencil<D, T>&, const double*, const double*, double*, bool);
 OTMESH_GS(2, double)
 OTMESH_GS(2, float)
 OTMESH_GS(3, double)

@@ -175,9 +175,12 @@ void Transfer<D>::restrict_to(const double* fine, double* coarse) const {
         std::array<int, D> idx{};
         for (int a = 0; a < D - 1; ++a) idx[std::size_t(a)] = lc.line_index(std::size_t(L), a);
         std::vector<std::pair<std::size_t, double>> lines;
-        line_combination<D>(idx, fstride, [&](int a, int I, auto&& emit) {
-            for (const auto& [i, w] : p_[std::size_t(a)].children[std::size_t(I)]) emit(i, w);
-        }, lines);
+        line_combination<D>(
+            idx, fstride,
+            [&](int a, int I, auto&& emit) {
+                for (const auto& [i, w] : p_[std::size_t(a)].children[std::size_t(I)]) emit(i, w);
+            },
+            lines);
         double* dst = coarse + std::size_t(L) * mlc;
         for (std::size_t J = 0; J < mlc; ++J) {
             double sum = 0.0;
@@ -206,11 +209,14 @@ void Transfer<D>::prolong_add(const double* coarse, double* fine) const {
         std::array<int, D> idx{};
         for (int a = 0; a < D - 1; ++a) idx[std::size_t(a)] = lf.line_index(std::size_t(L), a);
         std::vector<std::pair<std::size_t, double>> lines;
-        line_combination<D>(idx, cstride, [&](int a, int i, auto&& emit) {
-            const Prolongation1D& p = p_[std::size_t(a)];
-            emit(p.p0[std::size_t(i)], p.w0[std::size_t(i)]);
-            if (p.p1[std::size_t(i)] >= 0) emit(p.p1[std::size_t(i)], p.w1[std::size_t(i)]);
-        }, lines);
+        line_combination<D>(
+            idx, cstride,
+            [&](int a, int i, auto&& emit) {
+                const Prolongation1D& p = p_[std::size_t(a)];
+                emit(p.p0[std::size_t(i)], p.w0[std::size_t(i)]);
+                if (p.p1[std::size_t(i)] >= 0) emit(p.p1[std::size_t(i)], p.w1[std::size_t(i)]);
+            },
+            lines);
         double* dst = fine + std::size_t(L) * mlf;
         for (const auto& [line, w] : lines) {
             const double* src = coarse + line * mlc;
@@ -229,8 +235,8 @@ namespace {
 /// for o < outer, t < inner, the output entry (o, J - J0, t) of every slot s' sums the input
 /// entries (o, child of J, t) of the slots s whose digit along A maps to that of s'.
 template <int D, int A, StencilPattern P, class Tin, class Tout>
-void galerkin_rows(const Tin* const* cin, Tout* const* cout, const PassWeights& pw, std::size_t outer,
-                   std::size_t J0, std::size_t J1, std::size_t mf, std::size_t inner) {
+void galerkin_rows(const Tin* const* cin, Tout* const* cout, const PassWeights& pw, std::size_t outer, std::size_t J0,
+                   std::size_t J1, std::size_t mf, std::size_t inner) {
     constexpr int kSlots = Layout<D>::kSlots;
     constexpr int shift = pow3(D - 1 - A);
     const std::size_t mo = J1 - J0;
@@ -327,7 +333,8 @@ void Transfer<D>::galerkin(const Stencil<D, T>& A, Stencil<D, T>& out) const {
         // axis a (a < D - 1)
         thread_local std::array<std::vector<double>, 2> buf;
         for (int a = 0; a + 1 < D; ++a)
-            if (buf[std::size_t(a)].size() < plane[std::size_t(a)] * K) buf[std::size_t(a)].resize(plane[std::size_t(a)] * K);
+            if (buf[std::size_t(a)].size() < plane[std::size_t(a)] * K)
+                buf[std::size_t(a)].resize(plane[std::size_t(a)] * K);
 #pragma omp for schedule(dynamic, 1)
         for (std::ptrdiff_t I = 0; I < rows; ++I) {
             for (int a = 0; a < D; ++a) {

@@ -22,8 +22,16 @@ import os as _os
 # free. Set before the compiled core (and libgomp) loads; a user's own setting wins.
 _os.environ.setdefault("GOMP_SPINCOUNT", "20000")
 
-from . import densities  # noqa: E402
-from . import analysis, conservation, exact, io, moving, plotting, prediction  # noqa: E402
+from . import (  # noqa: E402
+    analysis,
+    conservation,
+    densities,  # noqa: E402
+    exact,
+    io,
+    moving,
+    plotting,
+    prediction,
+)
 from .analysis import jacobian, skewness
 from .errors import ConvergenceError, MovingMeshError
 from .mesh import Mesh, MeshResult, SolveReport

@@ -64,9 +64,7 @@ def node_counts(n, dim: int = 2) -> tuple[int, ...]:
     """n as an int or one int >= 3 per axis."""
     items = _items(n)
     if items is not None and len(items) != dim:
-        raise ValueError(
-            f"n has {len(items)} values but the domain has {dim} axes; give one node count or {dim}"
-        )
+        raise ValueError(f"n has {len(items)} values but the domain has {dim} axes; give one node count or {dim}")
     out = []
     for v in per_axis(n, "n", dim):
         if isinstance(v, bool) or not isinstance(v, numbers.Integral):

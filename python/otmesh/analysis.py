@@ -324,9 +324,16 @@ def _nodes(m) -> tuple:
     try:
         arrays = tuple(np.asarray(c, dtype=np.float64) for c in m)
     except TypeError:
-        raise TypeError("expected a Mesh, a MeshResult or a pair of node arrays (x, y) (a triple (x, y, z) in 3-D)") from None
+        raise TypeError(
+            "expected a Mesh, a MeshResult or a pair of node arrays (x, y) (a triple (x, y, z) in 3-D)"
+        ) from None
     d = len(arrays)
-    if d not in (2, 3) or any(a.shape != arrays[0].shape for a in arrays) or arrays[0].ndim != d or min(arrays[0].shape) < 2:
+    if (
+        d not in (2, 3)
+        or any(a.shape != arrays[0].shape for a in arrays)
+        or arrays[0].ndim != d
+        or min(arrays[0].shape) < 2
+    ):
         raise ValueError(
             "node arrays must be (x, y) of shape (nx, ny) or (x, y, z) of shape (nx, ny, nz), "
             f"at least 2 nodes per axis; got shapes {[a.shape for a in arrays]}"
@@ -370,7 +377,10 @@ def cell_areas(m) -> np.ndarray:
     nodes = _nodes(m)
     if len(nodes) == 2 and not _is_result(m):
         x, y = nodes
-        return 0.5 * ((x[1:, 1:] - x[:-1, :-1]) * (y[:-1, 1:] - y[1:, :-1]) - (x[:-1, 1:] - x[1:, :-1]) * (y[1:, 1:] - y[:-1, :-1]))
+        return 0.5 * (
+            (x[1:, 1:] - x[:-1, :-1]) * (y[:-1, 1:] - y[1:, :-1])
+            - (x[:-1, 1:] - x[1:, :-1]) * (y[1:, 1:] - y[:-1, :-1])
+        )
     return _cell_geometry(m)[0]
 
 
@@ -424,14 +434,13 @@ def min_angles(m) -> np.ndarray:
     nodes = _nodes(m)
     if len(nodes) == 2:
         e = _edges2(*nodes)
-        out = None
+        out = np.full(tuple(s - 1 for s in nodes[0].shape), np.inf)
         for k in range(4):
             (ax, ay), (bx, by) = e[k - 1], e[k]
             turn = np.degrees(np.arctan2(ax * by - ay * bx, ax * bx + ay * by))
-            ang = 180.0 - turn
-            out = ang if out is None else np.minimum(out, ang)
+            out = np.minimum(out, 180.0 - turn)
         return out
-    out = None
+    out = np.full(tuple(s - 1 for s in nodes[0].shape), np.inf)
     for c in range(8):
         bits = [(c >> a) & 1 for a in range(3)]
         P = _corner(nodes, bits)
@@ -443,8 +452,7 @@ def min_angles(m) -> np.ndarray:
         for a, b in ((0, 1), (0, 2), (1, 2)):
             u, v = edges[a], edges[b]
             cos = np.sum(u * v, axis=-1) / (np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1))
-            ang = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-            out = ang if out is None else np.minimum(out, ang)
+            out = np.minimum(out, np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
     return out
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable, Optional
+from typing import Callable
 
 import numpy as np
 
@@ -75,9 +75,19 @@ class BLResult:
         import os
 
         p = os.fspath(path)
-        np.savez(p, x=self.x, y=self.y, u=self.u, t=np.float64(self.t), adaptive=np.bool_(self.adaptive),
-                 mass0=np.float64(self.mass0), mass=np.float64(self.mass), outflow=np.float64(self.outflow),
-                 steps=np.int64(self.steps), seconds=np.float64(self.seconds))
+        np.savez(
+            p,
+            x=self.x,
+            y=self.y,
+            u=self.u,
+            t=np.float64(self.t),
+            adaptive=np.bool_(self.adaptive),
+            mass0=np.float64(self.mass0),
+            mass=np.float64(self.mass),
+            outflow=np.float64(self.outflow),
+            steps=np.int64(self.steps),
+            seconds=np.float64(self.seconds),
+        )
         return p if p.endswith(".npz") else p + ".npz"
 
 
@@ -94,10 +104,23 @@ def _initial_mesh(n: int):
     return solve(densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann")
 
 
-def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = MU, eps: float = 1.0,
-        gamma: float = 0.1, smoothing: int = 8, cfl: float = 0.9, alpha: float = 1.0, u0=None,
-        monitor: Optional[Callable] = None, snapshot_times=(), progress: Optional[Callable] = None,
-        max_pma_substeps: int = 64) -> BLResult:
+def run(
+    n: int = 80,
+    t_end: float = 0.4,
+    adaptive: bool = True,
+    *,
+    mu: float = MU,
+    eps: float = 1.0,
+    gamma: float = 0.1,
+    smoothing: int = 8,
+    cfl: float = 0.9,
+    alpha: float = 1.0,
+    u0=None,
+    monitor: Callable | None = None,
+    snapshot_times=(),
+    progress: Callable | None = None,
+    max_pma_substeps: int = 64,
+) -> BLResult:
     """Run the Buckley-Leverett problem of section 5.2 to ``t_end``.
 
     Parameters
@@ -155,8 +178,18 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
         fv.u = u0  # validated: shape (n, n), finite
     al = _checks.positive(alpha, "alpha")
     mon = monitor or (lambda ux, uy: arc_length_monitor(ux, uy, al))
-    res = BLResult(fv.x, fv.y, fv.u, 0.0, adaptive, n, mass0=fv.mass(), min_u=float(fv.u.min()),
-                   max_u=float(fv.u.max()), min_cell_area=float(fv.areas.min()))
+    res = BLResult(
+        fv.x,
+        fv.y,
+        fv.u,
+        0.0,
+        adaptive,
+        n,
+        mass0=fv.mass(),
+        min_u=float(fv.u.min()),
+        max_u=float(fv.u.max()),
+        min_cell_area=float(fv.areas.min()),
+    )
 
     def snapshot():
         snap = {"t": fv.t, "x": fv.x.copy(), "y": fv.y.copy(), "u": fv.u.copy()}
@@ -198,8 +231,12 @@ def run(n: int = 80, t_end: float = 0.4, adaptive: bool = True, *, mu: float = M
                     break
                 except MovingMeshError as e:
                     if "tangle" not in str(e) or k >= max_pma_substeps:
-                        raise MovingMeshError(f"Buckley-Leverett at t = {t:.6g} (step {res.steps + 1}): {e}",
-                                              res.steps + 1, e.value, finish()) from None
+                        raise MovingMeshError(
+                            f"Buckley-Leverett at t = {t:.6g} (step {res.steps + 1}): {e}",
+                            res.steps + 1,
+                            e.value,
+                            finish(),
+                        ) from None
                     pma._core.phi = phi0
                     pma.steps, pma.t, pma._nodes = steps0, t0, None
                     k *= 2
@@ -241,5 +278,8 @@ def l1_error(result: BLResult, reference: BLResult) -> float:
     if (cells < 0).any():
         raise ValueError(f"{int((cells < 0).sum())} reference points fall outside the mesh")
     uh = result.u.ravel()[cells]
-    area = 0.5 * ((xr[1:, 1:] - xr[:-1, :-1]) * (yr[:-1, 1:] - yr[1:, :-1]) - (xr[:-1, 1:] - xr[1:, :-1]) * (yr[1:, 1:] - yr[:-1, :-1]))
+    area = 0.5 * (
+        (xr[1:, 1:] - xr[:-1, :-1]) * (yr[:-1, 1:] - yr[1:, :-1])
+        - (xr[:-1, 1:] - xr[1:, :-1]) * (yr[1:, 1:] - yr[:-1, :-1])
+    )
     return float(np.sum(np.abs(uh - reference.u.ravel()) * area.ravel()))

@@ -12,11 +12,21 @@ from .errors import ConvergenceError
 
 DENSITIES = {
     # name: (help, default box per axis, default bc, dimensions it exists in)
-    "ring": ("1 + alpha1 sech^2(alpha2 (R^2 - a^2)) (rho_sech, section 4.2; a sphere in 3-D)", (-0.5, 0.5), "neumann", (2, 3)),
+    "ring": (
+        "1 + alpha1 sech^2(alpha2 (R^2 - a^2)) (rho_sech, section 4.2; a sphere in 3-D)",
+        (-0.5, 0.5),
+        "neumann",
+        (2, 3),
+    ),
     "blowup": ("the ring with a = 0 (defaults alpha1 = 50, alpha2 = 100)", (-0.5, 0.5), "neumann", (2, 3)),
     "shock": ("periodic linear shock of section 3.2.1 (alpha, beta, direction)", (0.0, 1.0), "periodic", (2, 3)),
     "two-shocks": ("two orthogonal shocks of section 3.2.2", (0.0, 1.0), "periodic", (2,)),
-    "sinusoid": ("sinusoidal feature of section 5.1 (alpha1, alpha2, amplitude)", (-0.5, 0.5), "periodic,neumann", (2,)),
+    "sinusoid": (
+        "sinusoidal feature of section 5.1 (alpha1, alpha2, amplitude)",
+        (-0.5, 0.5),
+        "periodic,neumann",
+        (2,),
+    ),
     "front": ("single planar front 1 + alpha sech^2(beta (x - 1/2))", (0.0, 1.0), "neumann", (2, 3)),
     "uniform": ("rho = 1 (the identity map)", (0.0, 1.0), "neumann", (2, 3)),
 }
@@ -48,8 +58,10 @@ def _dimension(a) -> int:
 def _density_from_args(a, dim: int) -> densities.Density:
     name = a.density
     if dim not in DENSITIES[name][3]:
-        raise ValueError(f"density {name!r} exists in 2-D only; choose from "
-                         f"{[k for k, v in DENSITIES.items() if dim in v[3]]} in 3-D")
+        raise ValueError(
+            f"density {name!r} exists in 2-D only; choose from "
+            f"{[k for k, v in DENSITIES.items() if dim in v[3]]} in 3-D"
+        )
     centre = None
     if a.centre is not None:
         if len(a.centre) != dim:
@@ -149,8 +161,15 @@ def _mesh(a) -> int:
         progress = _Progress(sys.stderr, _nested_sizes(grid, opt))
     try:
         m = solve(
-            rho, n=n, domain=domain, bc=bc, rtol=a.rtol, max_iterations=a.max_iterations,
-            progress=progress, coarsest=a.coarsest, check=False,
+            rho,
+            n=n,
+            domain=domain,
+            bc=bc,
+            rtol=a.rtol,
+            max_iterations=a.max_iterations,
+            progress=progress,
+            coarsest=a.coarsest,
+            check=False,
         )
     finally:
         if progress is not None:
@@ -196,34 +215,77 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     mp.add_argument(
-        "--density", default="ring", choices=list(DENSITIES),
+        "--density",
+        default="ring",
+        choices=list(DENSITIES),
         help="density family: " + "; ".join(f"{k}: {v[0]}" for k, v in DENSITIES.items()),
     )
     g = mp.add_argument_group("density parameters (defaults depend on --density)")
     g.add_argument("--alpha1", type=float, help="feature height (ring, blowup, sinusoid)")
     g.add_argument("--alpha2", type=float, help="feature sharpness (ring, blowup, sinusoid)")
     g.add_argument("--a", type=float, help="ring radius (ring)")
-    g.add_argument("--centre", type=float, nargs="+", metavar="X", help="feature centre, 2 or 3 numbers (ring, blowup); default the origin")
+    g.add_argument(
+        "--centre",
+        type=float,
+        nargs="+",
+        metavar="X",
+        help="feature centre, 2 or 3 numbers (ring, blowup); default the origin",
+    )
     g.add_argument("--alpha", type=float, help="shock height (shock, front)")
     g.add_argument("--beta", type=float, help="shock sharpness (shock, front); default alpha")
-    g.add_argument("--direction", type=int, nargs="+", metavar="P", help="lattice direction of the shock normal, 2 or 3 integers (shock); default all ones")
+    g.add_argument(
+        "--direction",
+        type=int,
+        nargs="+",
+        metavar="P",
+        help="lattice direction of the shock normal, 2 or 3 integers (shock); default all ones",
+    )
     g.add_argument("--amplitude", type=float, help="amplitude of the sine (sinusoid)")
     s = mp.add_argument_group("grid and solver")
-    s.add_argument("--n", type=int, nargs="+", default=[61], metavar="N", help="nodes per axis: one value, or NX NY, or NX NY NZ; default 61")
-    s.add_argument("--dim", type=int, choices=[2, 3], default=2, help="dimension when neither --domain nor --n says (default 2)")
+    s.add_argument(
+        "--n",
+        type=int,
+        nargs="+",
+        default=[61],
+        metavar="N",
+        help="nodes per axis: one value, or NX NY, or NX NY NZ; default 61",
+    )
+    s.add_argument(
+        "--dim", type=int, choices=[2, 3], default=2, help="dimension when neither --domain nor --n says (default 2)"
+    )
     s.add_argument("--bc", help="neumann, periodic, or one per axis such as periodic,neumann")
-    s.add_argument("--domain", type=float, nargs="+", metavar="X0", help="the box: X0 X1 Y0 Y1 (2-D) or X0 X1 Y0 Y1 Z0 Z1 (3-D); default depends on --density")
+    s.add_argument(
+        "--domain",
+        type=float,
+        nargs="+",
+        metavar="X0",
+        help="the box: X0 X1 Y0 Y1 (2-D) or X0 X1 Y0 Y1 Z0 Z1 (3-D); default depends on --density",
+    )
     s.add_argument("--rtol", type=float, default=1e-10, help="target max |F| (default 1e-10)")
     s.add_argument("--max-iterations", type=int, default=50, help="Newton steps per grid (default 50)")
     s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
     o = mp.add_argument_group("output")
-    o.add_argument("--out", help="save the mesh: .npz (arrays), or any mesh format meshio writes "
-                   "(.vtu, .xdmf, .msh, ...; needs pip install \"otmesh[io]\") with Q_s, rho, det J and "
-                   "the equidistribution error as point data")
-    o.add_argument("--cells", choices=["quad", "triangle", "hexahedron", "tetra"], default=None,
-                   help="cell type of mesh files: quad (default) or triangle in 2-D, hexahedron (default) or tetra in 3-D")
-    o.add_argument("--plot", help="save a picture of the mesh to this file (.png, .pdf, ...; 3-D: the middle z-slice with Q_s)")
-    o.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
+    o.add_argument(
+        "--out",
+        help="save the mesh: .npz (arrays), or any mesh format meshio writes "
+        '(.vtu, .xdmf, .msh, ...; needs pip install "otmesh[io]") with Q_s, rho, det J and '
+        "the equidistribution error as point data",
+    )
+    o.add_argument(
+        "--cells",
+        choices=["quad", "triangle", "hexahedron", "tetra"],
+        default=None,
+        help="cell type of mesh files: quad (default) or triangle in 2-D, hexahedron (default) or tetra in 3-D",
+    )
+    o.add_argument(
+        "--plot", help="save a picture of the mesh to this file (.png, .pdf, ...; 3-D: the middle z-slice with Q_s)"
+    )
+    o.add_argument(
+        "--progress",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="progress bar on stderr (auto: when a terminal)",
+    )
     tp = sub.add_parser(
         "tables",
         help="print the paper's numbers (sections 3.2, 4.3) against otmesh's exact values",
@@ -239,7 +301,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Solve u_t + f(u)_x + g(u)_y = mu Lap u (the Buckley-Leverett problem of section 5.2) "
         "on an n x n mesh that follows the front by PMA (or a uniform mesh with --uniform), and save the "
         "final mesh nodes x, y ((n+1) x (n+1)), cell averages u (n x n) and t to a .npz file.",
-        epilog="examples:\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz --frames frames/\n"
+        epilog="examples:\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz\n"
+        "  otmesh bl --n 80 --t-end 0.4 --out bl.npz --frames frames/\n"
         "  otmesh bl --n 160 --uniform --out uniform160.npz",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -251,8 +314,15 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--eps", type=float, default=1.0, help="PMA relaxation time scale (default 1)")
     bp.add_argument("--gamma", type=float, default=0.1, help="PMA smoothing of the mesh velocity (default 0.1)")
     bp.add_argument("--smoothing", type=int, default=8, help="passes of the monitor filter (default 8)")
-    bp.add_argument("--alpha", type=float, default=1.0, help="monitor sqrt(1 + alpha |grad u|^2); 1 is the paper's (default)")
-    bp.add_argument("--progress", choices=["auto", "on", "off"], default="auto", help="progress bar on stderr (auto: when a terminal)")
+    bp.add_argument(
+        "--alpha", type=float, default=1.0, help="monitor sqrt(1 + alpha |grad u|^2); 1 is the paper's (default)"
+    )
+    bp.add_argument(
+        "--progress",
+        choices=["auto", "on", "off"],
+        default="auto",
+        help="progress bar on stderr (auto: when a terminal)",
+    )
     fp = sub.add_parser(
         "figures",
         help="regenerate the paper's figures as PNG files with an index",
@@ -288,8 +358,17 @@ def _bl(a) -> int:
         except OSError as e:
             raise ValueError(f"--frames {a.frames!r}: cannot create the folder ({e.strerror})") from None
     snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
-    r = bl.run(a.n, a.t_end, adaptive=not a.uniform, eps=a.eps, gamma=a.gamma, smoothing=a.smoothing, alpha=a.alpha,
-               snapshot_times=snaps, progress=progress if show else None)
+    r = bl.run(
+        a.n,
+        a.t_end,
+        adaptive=not a.uniform,
+        eps=a.eps,
+        gamma=a.gamma,
+        smoothing=a.smoothing,
+        alpha=a.alpha,
+        snapshot_times=snaps,
+        progress=progress if show else None,
+    )
     if show:
         sys.stderr.write("\n")
     if a.out:
@@ -302,10 +381,13 @@ def _bl(a) -> int:
         for k, s in enumerate(r.snapshots):
             save_bl_frame(s, os.path.join(a.frames, f"frame_{k:03d}.png"))
     kind = "uniform" if a.uniform else "adaptive"
-    print(f"bl {kind} {a.n}x{a.n}: t = {r.t:.4g}, {r.pde_steps} PDE steps, {r.pma_steps} PMA steps, "
-          f"{r.seconds:.2f} s, mass error {r.mass_error:.1e}, u in [{r.min_u:.2e}, {r.max_u:.12g}], "
-          f"min cell area {r.min_cell_area:.2e}" + (f", saved {a.out}" if a.out else "")
-          + (f", frames in {a.frames}" if a.frames else ""))
+    print(
+        f"bl {kind} {a.n}x{a.n}: t = {r.t:.4g}, {r.pde_steps} PDE steps, {r.pma_steps} PMA steps, "
+        f"{r.seconds:.2f} s, mass error {r.mass_error:.1e}, u in [{r.min_u:.2e}, {r.max_u:.12g}], "
+        f"min cell area {r.min_cell_area:.2e}"
+        + (f", saved {a.out}" if a.out else "")
+        + (f", frames in {a.frames}" if a.frames else "")
+    )
     return 0
 
 
@@ -327,7 +409,10 @@ def _tables(a) -> int:
     else:
         print(format_table(rows))
         bad = sum(not r["agrees"] for r in rows)
-        print(f"\n{len(rows)} numbers; {len(rows) - bad} agree with the paper's printed digits, {bad} differ (reasons above).")
+        print(
+            f"\n{len(rows)} numbers; {len(rows) - bad} agree with the paper's printed digits, "
+            f"{bad} differ (reasons above)."
+        )
     return 0
 
 

@@ -61,8 +61,18 @@ class ConservationLaw:
         False: the first-order (monotone) scheme alone.
     """
 
-    def __init__(self, cells, flux="buckley_leverett", mu: float = 0.0, *, a=None, b=None, cfl: float = 0.9,
-                 second_order: bool = True, domain=((0.0, 1.0), (0.0, 1.0))):
+    def __init__(
+        self,
+        cells,
+        flux="buckley_leverett",
+        mu: float = 0.0,
+        *,
+        a=None,
+        b=None,
+        cfl: float = 0.9,
+        second_order: bool = True,
+        domain=((0.0, 1.0), (0.0, 1.0)),
+    ):
         ncx, ncy = (int(v) for v in _checks.pair(cells, "cells"))
         if ncx < 2 or ncy < 2:
             raise ValueError(f"need at least 2 cells per axis, got {(ncx, ncy)}")
@@ -147,7 +157,8 @@ class ConservationLaw:
         ready-made density for :meth:`otmesh.moving.PMA.step`."""
         from .moving import arc_length_monitor
 
-        return arc_length_monitor(*self.node_gradient(), alpha)
+        ux, uy = self.node_gradient()
+        return arc_length_monitor(ux, uy, alpha)
 
     # -- time stepping ------------------------------------------------------------------------
     def step(self, dt: float) -> dict:

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import inspect
 import numbers
-from typing import Callable, Optional
+from typing import Callable
 
 import numpy as np
 
@@ -66,7 +66,7 @@ class Density:
         return self._compiled
 
     @property
-    def dim(self) -> Optional[int]:
+    def dim(self) -> int | None:
         d = int(self._core.dim)
         return d if d else None
 
@@ -177,7 +177,7 @@ def _lattice_direction(direction) -> tuple[int, ...]:
 
 def linear_shock(
     alpha: float,
-    beta: Optional[float] = None,
+    beta: float | None = None,
     direction=(1, 1),
     offset: float = 0.0,
     period=None,
@@ -212,7 +212,9 @@ def linear_shock(
     al = _above_minus_one(alpha, "alpha")
     be = _checks.positive(al if beta is None else beta, "beta")
     p = _lattice_direction(direction)
-    per = tuple(_checks.positive(v, "period") for v in _checks.per_axis(1.0 if period is None else period, "period", len(p)))
+    per = tuple(
+        _checks.positive(v, "period") for v in _checks.per_axis(1.0 if period is None else period, "period", len(p))
+    )
     off = _checks.finite(offset, "offset")
     normal = [pi / li for pi, li in zip(p, per)]
     return Density(
@@ -307,7 +309,7 @@ def product(*factors) -> Density:
             grads = [d.gradient(*c) for d in ds]
             out = []
             for a in range(len(c)):
-                total = 0.0
+                total = np.zeros_like(vals[0])
                 for i in range(len(ds)):
                     term = grads[i][a]
                     for j in range(len(ds)):
@@ -354,7 +356,8 @@ def sampled(values, domain, periodic=False) -> Density:
     arr = np.ascontiguousarray(arr, dtype=np.float64)
     if arr.ndim not in (2, 3) or min(arr.shape) < 3:
         raise ValueError(
-            f"values must be a 2-D or 3-D array of at least 3 samples per axis (3 x 3 or 3 x 3 x 3), got shape {arr.shape}"
+            "values must be a 2-D or 3-D array of at least 3 samples per axis (3 x 3 or 3 x 3 x 3), "
+            f"got shape {arr.shape}"
         )
     box = _checks.domain_box(domain)
     if len(box) != arr.ndim:
@@ -373,7 +376,7 @@ def sampled(values, domain, periodic=False) -> Density:
     )
 
 
-def _arity(f) -> Optional[int]:
+def _arity(f) -> int | None:
     """The number of coordinates f takes (2 or 3), or None when its signature does not say."""
     try:
         sig = inspect.signature(f)
@@ -403,7 +406,7 @@ class CallableDensity(Density):
     array. The dimension is ``dim`` if given, else the number of arguments ``f`` takes.
     """
 
-    def __init__(self, f: Callable, gradient: Optional[Callable] = None, dim: Optional[int] = None, description: str = ""):
+    def __init__(self, f: Callable, gradient: Callable | None = None, dim: int | None = None, description: str = ""):
         if not callable(f):
             raise TypeError(f"density must be callable or an otmesh density, got {type(f).__name__}")
         if gradient is not None and not callable(gradient):
@@ -423,7 +426,7 @@ class CallableDensity(Density):
         self._compiled = None
 
     @property
-    def dim(self) -> Optional[int]:
+    def dim(self) -> int | None:
         return self._arity
 
     def core_for(self, dim: int):
@@ -489,7 +492,7 @@ class CallableDensity(Density):
         return tuple(np.ascontiguousarray(g[:, a]).reshape(arrays[0].shape) for a in range(pts.shape[1]))
 
 
-def from_callable(f: Callable, gradient: Optional[Callable] = None, dim: Optional[int] = None) -> Density:
+def from_callable(f: Callable, gradient: Callable | None = None, dim: int | None = None) -> Density:
     """Wrap ``f(x, y)`` or ``f(x, y, z)`` (and optionally its gradient) as a density.
 
     Examples
@@ -511,5 +514,3 @@ def as_density(obj) -> Density:
     raise TypeError(
         f"rho must be an otmesh density or a callable rho(x, y) / rho(x, y, z) -> array, got {type(obj).__name__}"
     )
-
-

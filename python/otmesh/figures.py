@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 import time
-from typing import Callable, Optional
+from typing import Callable
 
 import numpy as np
 
@@ -98,7 +98,12 @@ def fig_map(cache):
         a.set_xlim(-lim, lim)
         a.set_ylim(-lim, lim)
         a.set_aspect("equal")
-    return fig, {"node": (int(i), int(j)), "sigma1": float(ax_.sigma1), "sigma2": float(ax_.sigma2), "Q_s": float(q[i, j])}
+    return fig, {
+        "node": (int(i), int(j)),
+        "sigma1": float(ax_.sigma1),
+        "sigma2": float(ax_.sigma2),
+        "Q_s": float(q[i, j]),
+    }
 
 
 def fig_R1(cache):
@@ -107,7 +112,11 @@ def fig_R1(cache):
     plotting.plot_R_inverse(lf, ax=a0, periods=2)
     v = np.linspace(0, 2 * lf.theta1 * lf.period, 20001)
     slope = np.gradient(lf.R1_inv(v), v)
-    return fig, {"theta1": lf.theta1, "min slope (= 1/max rho1 = 1/51)": float(slope.min()), "max slope (= 1)": float(slope.max())}
+    return fig, {
+        "theta1": lf.theta1,
+        "min slope (= 1/max rho1 = 1/51)": float(slope.min()),
+        "max slope (= 1)": float(slope.max()),
+    }
 
 
 def _exact_mesh_fig(x, y, zoom):
@@ -122,8 +131,11 @@ def fig_shocke1(cache):
     x, y = lf.mesh(60)
     fig = _exact_mesh_fig(x, y, ((0.35, 0.65), (0.35, 0.65)))
     L = lf.period
-    return fig, {"theta": lf.theta, "Q_s on the shock": float(lf.skewness(0.0, 0.0)),
-                 "Q_s between shocks": float(lf.skewness(*(L / 2 * lf.e1)))}
+    return fig, {
+        "theta": lf.theta,
+        "Q_s on the shock": float(lf.skewness(0.0, 0.0)),
+        "Q_s between shocks": float(lf.skewness(*(L / 2 * lf.e1))),
+    }
 
 
 def fig_shocke3(cache):
@@ -132,7 +144,12 @@ def fig_shocke3(cache):
     fig = _exact_mesh_fig(x, y, ((0.35, 0.65), (0.35, 0.65)))
     xi, eta = np.meshgrid(np.linspace(0, 1, 60), np.linspace(0, 1, 60), indexing="ij")
     q = lf.skewness(xi, eta)
-    return fig, {"theta1": lf.theta1, "theta2": lf.theta2, "Q_s max on the mesh": float(q.max()), "Q_s min": float(q.min())}
+    return fig, {
+        "theta1": lf.theta1,
+        "theta2": lf.theta2,
+        "Q_s max on the mesh": float(q.max()),
+        "Q_s min": float(q.min()),
+    }
 
 
 def fig_meshapprox_0(cache):
@@ -143,8 +160,12 @@ def fig_meshapprox_0(cache):
         plotting.plot_mesh(sol.mesh(60), ax=ax)
         mx = sol.qs_max()
         ax.set_title(f"alpha = ({a1:g}, {a2:g}), theta = {sol.theta:.4g}")
-        nums[f"({a1:g},{a2:g})"] = {"theta": sol.theta, "Q_s boundary": float(sol.skewness(0.5)),
-                                    "Q_s max": mx["qs"], "at R": mx["R"]}
+        nums[f"({a1:g},{a2:g})"] = {
+            "theta": sol.theta,
+            "Q_s boundary": float(sol.skewness(0.5)),
+            "Q_s max": mx["qs"],
+            "at R": mx["R"],
+        }
     return fig, nums
 
 
@@ -153,8 +174,13 @@ def _ring_fig(a1, a2):
     x, y = sol.mesh(60)
     fig = _exact_mesh_fig(x, y, ((0.1, 0.45), (-0.175, 0.175)))
     mx = sol.qs_max()
-    return fig, {"theta": sol.theta, "Q_s boundary": float(sol.skewness(0.5)), "Q_s at R = a":
-                 float(sol._skew_of_R(np.array([0.25]))[0][0]), "Q_s max": mx["qs"], "at R": mx["R"]}
+    return fig, {
+        "theta": sol.theta,
+        "Q_s boundary": float(sol.skewness(0.5)),
+        "Q_s at R = a": float(sol._skew_of_R(np.array([0.25]))[0][0]),
+        "Q_s max": mx["qs"],
+        "at R": mx["R"],
+    }
 
 
 def fig_meshapprox_025(cache):
@@ -179,8 +205,16 @@ def _numerical_fig(m, points):
 def fig_ringmesh3PMA(cache):
     m = cache.ring()
     a = 0.25
-    fig, nums, q = _numerical_fig(m, {"(0,0)": (0, 0), "(a,0)": (a, 0), "(1/2,0)": (0.5, 0),
-                                      "(a/sqrt2,a/sqrt2)": (a / math.sqrt(2), a / math.sqrt(2)), "(1/2,1/2)": (0.5, 0.5)})
+    fig, nums, q = _numerical_fig(
+        m,
+        {
+            "(0,0)": (0, 0),
+            "(a,0)": (a, 0),
+            "(1/2,0)": (0.5, 0),
+            "(a/sqrt2,a/sqrt2)": (a / math.sqrt(2), a / math.sqrt(2)),
+            "(1/2,1/2)": (0.5, 0.5),
+        },
+    )
     nums["paper"] = "Q^_s 1, 3.1, 1.2 at (0,0), (a,0), (1/2,0); 1, 3.3, 1 at (0,0), (a/sqrt2,a/sqrt2), (1/2,1/2)"
     return fig, nums
 
@@ -209,10 +243,14 @@ def fig_metrics_example6b(cache):
     ex = cache.sinusoid(20.0, 100.0)
     fig, (a0, a1) = _fig()
     plotting.plot_mesh(ex["m"], ax=a0, color="0.8")
-    plotting.plot_eigen_comparison(ex["straight_vs_linear"], ax=a0, every=2, scale=1.0, zoom=((-0.12, 0.12), (-0.12, 0.12)))
+    plotting.plot_eigen_comparison(
+        ex["straight_vs_linear"], ax=a0, every=2, scale=1.0, zoom=((-0.12, 0.12), (-0.12, 0.12))
+    )
     a0.set_title("J (red) vs J~ (black), straight part")
     plotting.plot_mesh(ex["m"], ax=a1, color="0.8")
-    plotting.plot_eigen_comparison(ex["curved_vs_curved"], ax=a1, every=2, scale=1.0, zoom=((0.13, 0.37), (-0.3, -0.06)))
+    plotting.plot_eigen_comparison(
+        ex["curved_vs_curved"], ax=a1, every=2, scale=1.0, zoom=((0.13, 0.37), (-0.3, -0.06))
+    )
     a1.set_title("J (red) vs J^ (black), curved part")
     n = ex["numbers"]
     return fig, {k: n[k] for k in ("theta", "straight_vs_linear", "curved_vs_curved", "curved_vs_linear")}
@@ -237,8 +275,11 @@ def fig_qs_sin(cache):
         m = cache.sinusoid(a1, a2)["m"]
         plotting.plot_field(m, "skewness", ax=ax)
         q = analysis.skewness(m)
-        nums[f"({a1:g},{a2:g})"] = {"theta": m.theta, "Q_s max": float(q.max()),
-                                    "Q_s max on the boundaries y = +-1/2": float(max(q[:, 0].max(), q[:, -1].max()))}
+        nums[f"({a1:g},{a2:g})"] = {
+            "theta": m.theta,
+            "Q_s max": float(q.max()),
+            "Q_s max on the boundaries y = +-1/2": float(max(q[:, 0].max(), q[:, -1].max())),
+        }
     return fig, nums
 
 
@@ -251,9 +292,15 @@ def fig_blmesh(cache):
     fig.colorbar(pc, ax=a1, label="u")
     a1.set_aspect("equal")
     areas = analysis.cell_areas((s["x"], s["y"]))
-    return fig, {"t": s["t"], "cells": int(areas.size), "min cell area": float(areas.min()),
-                 "max/min cell area": float(areas.max() / areas.min()), "run seconds (to t = 0.44)": r.seconds,
-                 "mass error": r.mass_error, "u range": f"[{r.min_u:.3g}, {r.max_u:.15g}]"}
+    return fig, {
+        "t": s["t"],
+        "cells": int(areas.size),
+        "min cell area": float(areas.min()),
+        "max/min cell area": float(areas.max() / areas.min()),
+        "run seconds (to t = 0.44)": r.seconds,
+        "mass error": r.mass_error,
+        "u range": f"[{r.min_u:.3g}, {r.max_u:.15g}]",
+    }
 
 
 def _bl_feature(m):
@@ -275,7 +322,13 @@ def _bl_feature(m):
     half = curved & (rho - 1 >= 0.5 * a1)
     width = float(np.percentile(d[half], 95) - np.percentile(d[half], 5)) if half.sum() > 3 else 0.01
     a2 = 0.8814 / (radius * max(width, 1e-4))
-    return {"centre": (float(cx), float(cy)), "radius": radius, "alpha": (a1, a2), "curved": curved, "straight": straight}
+    return {
+        "centre": (float(cx), float(cy)),
+        "radius": radius,
+        "alpha": (a1, a2),
+        "curved": curved,
+        "straight": straight,
+    }
 
 
 def fig_blmesh2(cache):
@@ -286,7 +339,12 @@ def fig_blmesh2(cache):
     plotting.plot_mesh(m, ax=a1, color="0.8", linewidth=0.3)
     plotting.plot_ellipses(m, ax=a1, every=2, scale=1.0, linewidth=0.5)
     q = analysis.skewness(m)
-    return fig, {"t": s["t"], "rho max": float(m.density(m.x, m.y).max()), "theta": m.theta, "Q_s max": float(np.nanmax(q))}
+    return fig, {
+        "t": s["t"],
+        "rho max": float(m.density(m.x, m.y).max()),
+        "theta": m.theta,
+        "Q_s max": float(np.nanmax(q)),
+    }
 
 
 def fig_BL_lin_zoom(cache):
@@ -314,10 +372,13 @@ def fig_BL_lin_zoom(cache):
             ax.set_ylim(m.y[i, j].min() - 0.03, m.y[i, j].max() + 0.03)
     a0.set_title("J (red) vs linear J~ (black)")
     a1.set_title(f"J (red) vs radial J^ (black), a = {f['radius']:.3f}")
-    return fig, {"fitted ring (centre, radius, alpha1, alpha2)": f"({f['centre'][0]:.3f}, {f['centre'][1]:.3f}), "
-                 f"{f['radius']:.3f}, {f['alpha'][0]:.1f}, {f['alpha'][1]:.0f} (the paper's: (0.62, 0.72), 0.2, 70, 500)",
-                 "low curvature vs J~": c_lin.summary(), "high curvature vs J^": c_rad.summary(),
-                 "high curvature vs J~": c_rad_lin.summary()}
+    return fig, {
+        "fitted ring (centre, radius, alpha1, alpha2)": f"({f['centre'][0]:.3f}, {f['centre'][1]:.3f}), "
+        f"{f['radius']:.3f}, {f['alpha'][0]:.1f}, {f['alpha'][1]:.0f} (the paper's: (0.62, 0.72), 0.2, 70, 500)",
+        "low curvature vs J~": c_lin.summary(),
+        "high curvature vs J^": c_rad.summary(),
+        "high curvature vs J~": c_rad_lin.summary(),
+    }
 
 
 FIGURES: dict[str, Callable] = {
@@ -361,7 +422,12 @@ class _Cache:
         return self._get("s1", lambda: exact.linear_features(exact.periodic_shock(50.0), direction=(1, 1)))
 
     def shocks2(self):
-        return self._get("s2", lambda: exact.linear_features(exact.periodic_shock(50.0), exact.periodic_shock(10.0, 25.0), direction=(1, 1)))
+        return self._get(
+            "s2",
+            lambda: exact.linear_features(
+                exact.periodic_shock(50.0), exact.periodic_shock(10.0, 25.0), direction=(1, 1)
+            ),
+        )
 
     def bl(self):
         from . import buckley_leverett
@@ -374,13 +440,16 @@ class _Cache:
 
 def _fmt(v, depth=0):
     if isinstance(v, dict):
-        return "\n".join(f"{'  ' * depth}- {k}: " + (("\n" + _fmt(x, depth + 1)) if isinstance(x, dict) else _fmt(x)) for k, x in v.items())
+        return "\n".join(
+            f"{'  ' * depth}- {k}: " + (("\n" + _fmt(x, depth + 1)) if isinstance(x, dict) else _fmt(x))
+            for k, x in v.items()
+        )
     if isinstance(v, float):
         return f"{v:.6g}"
     return str(v)
 
 
-def make_figures(out: str, only: Optional[list] = None, log=print, dpi: int = 110) -> dict:
+def make_figures(out: str, only: list | None = None, log=print, dpi: int = 110) -> dict:
     """Write every figure (or those in ``only``) to ``out`` as PNG plus ``index.md``.
 
     Returns a dict: label -> {"file", "numbers", "seconds"}.
@@ -401,9 +470,13 @@ def make_figures(out: str, only: Optional[list] = None, log=print, dpi: int = 11
         fig.savefig(os.path.join(out, name), dpi=dpi, bbox_inches="tight")
         done[label] = {"file": name, "numbers": nums, "seconds": time.perf_counter() - t0}
         log(f"[{k:2d}/{len(labels)}] {label:18s} {done[label]['seconds']:6.2f} s -> {name}")
-    lines = ["# The paper's figures, regenerated by otmesh", "",
-             "`otmesh figures --out DIR` (Budd, Russell & Walsh, sections 2 to 5). Numbers are measured by otmesh on "
-             "the figure's mesh; `paper` lines quote the paper's own values.", ""]
+    lines = [
+        "# The paper's figures, regenerated by otmesh",
+        "",
+        "`otmesh figures --out DIR` (Budd, Russell & Walsh, sections 2 to 5). Numbers are measured by otmesh on "
+        "the figure's mesh; `paper` lines quote the paper's own values.",
+        "",
+    ]
     for label, d in done.items():
         lines += [f"## {label}", "", f"![{label}]({d['file']})", "", f"*{CAPTIONS[label]}*", "", _fmt(d["numbers"]), ""]
     with open(os.path.join(out, "index.md"), "w") as f:

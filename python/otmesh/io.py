@@ -69,8 +69,7 @@ def _meshio():
         import meshio
     except ImportError:
         raise ImportError(
-            "writing mesh files needs meshio, an optional extra: pip install \"otmesh[io]\" "
-            "(or pip install meshio)"
+            'writing mesh files needs meshio, an optional extra: pip install "otmesh[io]" (or pip install meshio)'
         ) from None
     return meshio
 
@@ -102,8 +101,15 @@ def _cells(*shape_and_type) -> np.ndarray:
         order = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
         return np.stack([corner(*c) for c in order], axis=-1).reshape(-1, 8)
     tets = []
-    for perm, sign in (((0, 1, 2), 1), ((1, 2, 0), 1), ((2, 0, 1), 1), ((0, 2, 1), -1), ((2, 1, 0), -1), ((1, 0, 2), -1)):
-        path = [(0, 0, 0)]
+    for perm, sign in (
+        ((0, 1, 2), 1),
+        ((1, 2, 0), 1),
+        ((2, 0, 1), 1),
+        ((0, 2, 1), -1),
+        ((2, 1, 0), -1),
+        ((1, 0, 2), -1),
+    ):
+        path: list[tuple[int, ...]] = [(0, 0, 0)]
         for axis in perm:
             step = list(path[-1])
             step[axis] = 1
@@ -122,7 +128,9 @@ def point_data(result) -> dict:
     return {
         "Q_s": analysis.skewness(J).ravel(),
         "rho": result.density(*result.nodes).ravel(),
-        "det_J": np.linalg.det(J).ravel() if result.dim == 3 else (J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]).ravel(),
+        "det_J": np.linalg.det(J).ravel()
+        if result.dim == 3
+        else (J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]).ravel(),
         "equidistribution_error": analysis.equidistribution_error(result).ravel(),
     }
 

@@ -10,7 +10,7 @@ produced it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -50,7 +50,7 @@ class Mesh:
     domain: tuple
     bc: tuple
     density: Any = field(repr=False)
-    _jac: Optional[np.ndarray] = field(default=None, repr=False)
+    _jac: np.ndarray | None = field(default=None, repr=False)
     _grid: Any = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
 
@@ -212,7 +212,7 @@ class MeshResult(Mesh):
     ``m.levels``, ``m.seconds``).
     """
 
-    report: Optional[SolveReport] = None
+    report: SolveReport = None  # type: ignore[assignment]  # always given by solve()
 
     @property
     def residual(self) -> float:

@@ -36,7 +36,6 @@ from .solver import make_grid
 __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
 
-
 @dataclass(frozen=True)
 class PMAStep:
     """What one PMA step did: min det(I + H phi), the smallest corner Jacobian of the cells
@@ -106,8 +105,18 @@ class PMA:
         Start from this mesh (e.g. from :func:`otmesh.solve`) instead of the uniform grid.
     """
 
-    def __init__(self, n=61, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", *, eps: float = 1.0,
-                 gamma: float = 0.1, smoothing: int = 0, solver: str = "transform", start=None):
+    def __init__(
+        self,
+        n=61,
+        domain=((0.0, 1.0), (0.0, 1.0)),
+        bc="neumann",
+        *,
+        eps: float = 1.0,
+        gamma: float = 0.1,
+        smoothing: int = 0,
+        solver: str = "transform",
+        start=None,
+    ):
         self._grid, self.domain, self.bc = make_grid(n, domain, bc)
         opt = _core.PMAOptions()
         opt.eps = _checks.positive(eps, "eps")
@@ -121,9 +130,11 @@ class PMA:
         self.t = 0.0
         if start is not None:
             if tuple(start.shape) != self.shape or tuple(start.bc) != tuple(self.bc):
-                raise ValueError(f"start mesh has shape {start.shape}, bc {start.bc}; this PMA has {self.shape}, {self.bc}")
+                raise ValueError(
+                    f"start mesh has shape {start.shape}, bc {start.bc}; this PMA has {self.shape}, {self.bc}"
+                )
             self.set_phi(start.phi)
-        self._nodes = None
+        self._nodes: tuple | None = None
 
     @property
     def dim(self) -> int:
@@ -171,8 +182,12 @@ class PMA:
         vals = rho(*self.nodes) if callable(rho) else rho
         v = np.asarray(vals, dtype=np.float64)
         if v.shape != self.shape:
-            raise MovingMeshError(f"PMA step {self.steps + 1}: rho has shape {v.shape}, the mesh has {self.shape} nodes",
-                                  self.steps + 1, None, self)
+            raise MovingMeshError(
+                f"PMA step {self.steps + 1}: rho has shape {v.shape}, the mesh has {self.shape} nodes",
+                self.steps + 1,
+                None,
+                self,
+            )
         bad = ~(np.isfinite(v) & (v > 0))
         if bad.any():
             idx = np.unravel_index(int(np.argmax(bad)), v.shape)
@@ -180,7 +195,10 @@ class PMA:
             raise MovingMeshError(
                 f"PMA step {self.steps + 1}: rho must be finite and > 0, but {int(bad.sum())} values are not; "
                 f"rho = {float(v[idx])!r} at node {tuple(int(i) for i in idx)}, x = ({where}); state kept",
-                self.steps + 1, float(v[idx]), self)
+                self.steps + 1,
+                float(v[idx]),
+                self,
+            )
         v = np.ascontiguousarray(v)
         if self.smoothing:
             v = _core.smooth_nodes(self._grid, v, self.smoothing)
@@ -246,9 +264,18 @@ class PMA:
                     return v
                 raise ValueError("this density is known only at the mesh nodes")
 
-        return Mesh(nodes=nodes, axes=tuple(np.linspace(lo, hi, k) for (lo, hi), k in zip(self.domain, self.shape)),
-                    phi=full, theta_h=theta, domain=self.domain, bc=self.bc, density=_Nodal(), _jac=J,
-                    _grid=self._grid, _cache={"theta": theta})
+        return Mesh(
+            nodes=nodes,
+            axes=tuple(np.linspace(lo, hi, k) for (lo, hi), k in zip(self.domain, self.shape)),
+            phi=full,
+            theta_h=theta,
+            domain=self.domain,
+            bc=self.bc,
+            density=_Nodal(),
+            _jac=J,
+            _grid=self._grid,
+            _cache={"theta": theta},
+        )
 
     def _phi_full(self) -> np.ndarray:
         u = np.asarray(self._core.phi).reshape(self._unknowns())

@@ -34,7 +34,6 @@ def _axes(ax, figsize=(6, 6)):
     return ax
 
 
-
 def _nodes(mesh):
     return analysis._xy(mesh)  # a MeshResult or a pair (x, y) of (nx, ny) arrays, checked
 
@@ -112,7 +111,9 @@ def _draw_axes(ax, X, Y, s1, s2, u1, u2, color, linewidth, ellipse):
         segs.append([c - s2[k] * u2[k], c + s2[k] * u2[k]])
         if ellipse:
             ang = np.degrees(np.arctan2(u1[k][1], u1[k][0]))
-            ax.add_patch(Ellipse(tuple(c), 2 * s1[k], 2 * s2[k], angle=ang, fill=False, edgecolor=color, linewidth=linewidth))
+            ax.add_patch(
+                Ellipse(tuple(c), 2 * s1[k], 2 * s2[k], angle=ang, fill=False, edgecolor=color, linewidth=linewidth)
+            )
     ax.add_collection(LineCollection(segs, colors=color, linewidths=linewidth))
 
 
@@ -260,7 +261,9 @@ def _slice_of(m, axis: int, index):
     """The node arrays of the computational slice ``index`` along ``axis`` of a 3-D mesh: the two
     in-plane physical coordinates (u, v), the normal one, and the slicing tuple."""
     if not _is_result(m) or m.dim != 3:
-        raise TypeError(f"plot_slice needs a 3-D Mesh, got {type(m).__name__}" + (f" of dimension {m.dim}" if _is_result(m) else ""))
+        raise TypeError(
+            f"plot_slice needs a 3-D Mesh, got {type(m).__name__}" + (f" of dimension {m.dim}" if _is_result(m) else "")
+        )
     if isinstance(axis, bool) or axis not in (0, 1, 2):
         raise ValueError(f"axis must be 0, 1 or 2, got {axis!r}")
     n = m.shape[axis]
@@ -273,8 +276,20 @@ def _slice_of(m, axis: int, index):
     return m.nodes[inplane[0]][sl], m.nodes[inplane[1]][sl], inplane, sl, k
 
 
-def plot_slice(m, axis: int = 2, index=None, ax=None, *, field="skewness", color="k", linewidth=0.4, every=1,
-               cmap="viridis", colorbar=True, zoom=None):
+def plot_slice(
+    m,
+    axis: int = 2,
+    index=None,
+    ax=None,
+    *,
+    field="skewness",
+    color="k",
+    linewidth=0.4,
+    every=1,
+    cmap="viridis",
+    colorbar=True,
+    zoom=None,
+):
     """A slice of a 3-D mesh: the grid lines of computational plane ``index`` along ``axis``
     (drawn in its two in-plane physical coordinates) over a field on that plane.
 

@@ -18,7 +18,6 @@ eigenvalues.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional
 
 import numpy as np
 
@@ -93,7 +92,7 @@ def feature_normal(m, psi) -> np.ndarray:
         return np.stack([gx / n, gy / n], axis=-1)
 
 
-def predict_linear(m, psi, theta: Optional[float] = None) -> Prediction:
+def predict_linear(m, psi, theta: float | None = None) -> Prediction:
     """J~ of section 5.1: eigenvalue theta / rho(x) on grad Psi / |grad Psi|, 1 along the feature.
 
     Exact for the straight features of section 3 (there rho varies only across the feature).
@@ -106,7 +105,7 @@ def predict_linear(m, psi, theta: Optional[float] = None) -> Prediction:
     return Prediction(th / rho, np.ones_like(rho), e1, e2, "linear", m)
 
 
-def predict_curved(m, centre, radius: float, profile=None, theta: Optional[float] = None, alpha=None) -> Prediction:
+def predict_curved(m, centre, radius: float, profile=None, theta: float | None = None, alpha=None) -> Prediction:
     """J^ of section 5.1: the exact radial solution about ``centre`` for a ring of the given radius.
 
     Parameters

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Callable, Optional
+from typing import Callable
 
 import numpy as np
 
@@ -39,7 +39,7 @@ def make_grid(n, domain, bc):
 _make_grid = make_grid
 
 
-def memory_available() -> Optional[int]:
+def memory_available() -> int | None:
     """Bytes of memory this process can expect to use (MemAvailable on Linux, else physical
     memory), or None when the system does not say."""
     try:
@@ -97,14 +97,14 @@ def solve(
     rtol: float = 1e-10,
     max_iterations: int = 50,
     check: bool = True,
-    callback: Optional[Callable[[int, float], None]] = None,
-    progress: Optional[Callable[[int, int, int, float], None]] = None,
+    callback: Callable[[int, float], None] | None = None,
+    progress: Callable[[int, int, int, float], None] | None = None,
     nested: bool = True,
     coarsest: int = 32,
     coarse_rtol: float = 1e-7,
     continuation: bool = True,
-    multigrid: Optional[dict] = None,
-    krylov: Optional[dict] = None,
+    multigrid: dict | None = None,
+    krylov: dict | None = None,
 ) -> MeshResult:
     """Compute the optimal-transport mesh that equidistributes ``rho``, in 2-D or 3-D.
 

@@ -20,11 +20,11 @@
 namespace otmesh {
 
 struct CumulativeOptions {
-    int degree = 32;              ///< Chebyshev degree per panel.
-    int initial_panels = 32;      ///< uniform panels before adaptive bisection.
-    double tolerance = 1e-14;     ///< accepted coefficient tail, relative to the panel's largest
-                                  ///< (floored at the rounding noise, ~4 (degree+1) eps).
-    int max_panels = 1 << 20;     ///< give up (std::runtime_error) beyond this many panels.
+    int degree = 32;           ///< Chebyshev degree per panel.
+    int initial_panels = 32;   ///< uniform panels before adaptive bisection.
+    double tolerance = 1e-14;  ///< accepted coefficient tail, relative to the panel's largest
+                               ///< (floored at the rounding noise, ~4 (degree+1) eps).
+    int max_panels = 1 << 20;  ///< give up (std::runtime_error) beyond this many panels.
 };
 
 class Cumulative {

@@ -105,8 +105,8 @@ private:
 /// extrapolate the cubic (Keys' end condition) and clamp points outside the box to it.
 class SampledDensity final : public Density {
 public:
-    SampledDensity(std::vector<double> values, std::vector<int> shape, std::vector<double> lo,
-                   std::vector<double> hi, std::vector<bool> periodic);
+    SampledDensity(std::vector<double> values, std::vector<int> shape, std::vector<double> lo, std::vector<double> hi,
+                   std::vector<bool> periodic);
     int dim() const override { return int(shape_.size()); }
     void evaluate(std::size_t n, int d, const double* x, double* rho, double* grad) const override;
 

@@ -30,16 +30,16 @@
 namespace otmesh {
 
 struct FVOptions {
-    double mu = 0.0;            ///< diffusion coefficient (>= 0).
-    ScalarFlux flux;            ///< f and g.
-    double cfl = 0.9;           ///< fraction of the first-order scheme's monotone step bound.
-    bool second_order = true;   ///< false: the first-order scheme alone.
+    double mu = 0.0;              ///< diffusion coefficient (>= 0).
+    ScalarFlux flux;              ///< f and g.
+    double cfl = 0.9;             ///< fraction of the first-order scheme's monotone step bound.
+    bool second_order = true;     ///< false: the first-order scheme alone.
     double remap_fraction = 0.4;  ///< max share of a cell's area swept out per remap substep.
 };
 
 struct FVStepInfo {
     double dt = 0.0;
-    double max_dt = 0.0;       ///< the step bound for the state before the step.
+    double max_dt = 0.0;         ///< the step bound for the state before the step.
     double boundary_mass = 0.0;  ///< mass that left through the boundary in this step.
     double min_u = 0.0, max_u = 0.0;
 };
@@ -98,9 +98,9 @@ private:
     void diffuse(double dt);
     void bounds(const std::vector<double>& u, std::vector<double>& lo, std::vector<double>& hi) const;
     double euler_stage(const std::vector<double>& u, double dt, std::vector<double>& out) const;
-    void limit_and_apply(std::vector<double>& mass, const std::vector<double>& area_new,
-                         const std::vector<double>& lo, const std::vector<double>& hi,
-                         const std::vector<double>& Ax, const std::vector<double>& Ay) const;
+    void limit_and_apply(std::vector<double>& mass, const std::vector<double>& area_new, const std::vector<double>& lo,
+                         const std::vector<double>& hi, const std::vector<double>& Ax,
+                         const std::vector<double>& Ay) const;
 };
 
 }  // namespace otmesh

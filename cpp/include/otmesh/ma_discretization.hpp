@@ -32,16 +32,16 @@ namespace otmesh {
 template <int D>
 struct MAState {
     static constexpr int NJ = sym_size(D);
-    Vector x;      ///< mesh nodes xi + grad_h phi (size() by D).
-    Vector jac;    ///< J = I + H_h phi, packed (size() by NJ).
-    Vector det;    ///< det J.
-    Vector rho;    ///< rho at the nodes (when admissible).
-    Vector grad;   ///< grad rho (size() by D; when admissible and asked for).
-    Vector F;      ///< residual (after residual()).
-    double min_det = 0.0;       ///< min over nodes of det J.
-    bool positive = false;      ///< J positive definite at every node.
-    double min_corner = 0.0;    ///< min corner Jacobian of the physical cells (when positive).
-    bool admissible = false;    ///< positive and every physical cell valid.
+    Vector x;                 ///< mesh nodes xi + grad_h phi (size() by D).
+    Vector jac;               ///< J = I + H_h phi, packed (size() by NJ).
+    Vector det;               ///< det J.
+    Vector rho;               ///< rho at the nodes (when admissible).
+    Vector grad;              ///< grad rho (size() by D; when admissible and asked for).
+    Vector F;                 ///< residual (after residual()).
+    double min_det = 0.0;     ///< min over nodes of det J.
+    bool positive = false;    ///< J positive definite at every node.
+    double min_corner = 0.0;  ///< min corner Jacobian of the physical cells (when positive).
+    bool admissible = false;  ///< positive and every physical cell valid.
 };
 
 template <int D>
@@ -95,10 +95,10 @@ public:
 private:
     std::shared_ptr<const Layout<D>> layout_;
     const Density& density_;
-    mutable Vector wrapped_;  ///< evaluation points wrapped into periodic boxes.
-    mutable Vector scratch_hess_;  ///< second differences of a Newton step.
+    mutable Vector wrapped_;        ///< evaluation points wrapped into periodic boxes.
+    mutable Vector scratch_hess_;   ///< second differences of a Newton step.
     Vector base_grad_, base_hess_;  ///< derivatives of phi_ref.
-    Vector xi_;  ///< coordinates of the unknowns (size() by D).
+    Vector xi_;                     ///< coordinates of the unknowns (size() by D).
     bool any_periodic_ = false;
 };
 

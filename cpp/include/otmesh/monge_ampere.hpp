@@ -68,18 +68,18 @@ struct LevelReport {
 template <int D>
 struct MongeAmpereResult {
     Grid<D> grid;                     ///< the finest grid.
-    Vector phi;          ///< phi at the unknowns of grid (weighted mean zero).
+    Vector phi;                       ///< phi at the unknowns of grid (weighted mean zero).
     double log_theta_h = 0.0;         ///< s = log theta_h, the discrete equidistribution constant.
     double residual = 0.0;            ///< max |F| at the returned phi.
     int iterations = 0;               ///< Newton steps on the finest grid.
     int krylov_iterations = 0;        ///< FGMRES iterations over all grids.
-    Vector history;      ///< max |F| before each Newton step on the finest grid, and at the end.
+    Vector history;                   ///< max |F| before each Newton step on the finest grid, and at the end.
     std::vector<LevelReport> levels;  ///< coarsest first.
     SolveStatus status = SolveStatus::MaxIterations;
-    std::string message;              ///< why it stopped, in words.
-    double min_corner_jacobian = 0.0; ///< min corner Jacobian of the physical cells (> 0: valid).
-    double min_det = 0.0;             ///< min det(I + H phi) over nodes.
-    double rounding_level = 0.0;      ///< estimate of the smallest max |F| double precision resolves.
+    std::string message;               ///< why it stopped, in words.
+    double min_corner_jacobian = 0.0;  ///< min corner Jacobian of the physical cells (> 0: valid).
+    double min_det = 0.0;              ///< min det(I + H phi) over nodes.
+    double rounding_level = 0.0;       ///< estimate of the smallest max |F| double precision resolves.
     bool converged() const { return status == SolveStatus::Converged; }
 };
 

@@ -31,12 +31,12 @@ enum class PMASolver {
 };
 
 struct PMAOptions {
-    double eps = 1.0;            ///< relaxation time scale (smaller: the mesh follows rho faster).
-    double gamma = 0.1;          ///< smoothing length^2 of the mesh velocity (I - gamma Lap).
+    double eps = 1.0;                         ///< relaxation time scale (smaller: the mesh follows rho faster).
+    double gamma = 0.1;                       ///< smoothing length^2 of the mesh velocity (I - gamma Lap).
     PMASolver solver = PMASolver::Transform;  ///< how (I - gamma Lap) is inverted.
-    double rtol = 1e-10;         ///< relative residual of the multigrid solve.
-    MultigridOptions multigrid;  ///< its preconditioner.
-    KrylovOptions krylov;        ///< its FGMRES.
+    double rtol = 1e-10;                      ///< relative residual of the multigrid solve.
+    MultigridOptions multigrid;               ///< its preconditioner.
+    KrylovOptions krylov;                     ///< its FGMRES.
 };
 
 struct PMAStep {

@@ -19,8 +19,7 @@ namespace otmesh {
 
 class RadialMap {
 public:
-    RadialMap(ProfilePtr profile, int dim, double r_star, double R_star,
-              CumulativeOptions options = {});
+    RadialMap(ProfilePtr profile, int dim, double r_star, double R_star, CumulativeOptions options = {});
 
     double theta() const { return theta_; }
     int dim() const { return cumulative_.dim(); }

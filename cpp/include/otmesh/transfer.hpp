@@ -24,10 +24,10 @@ namespace otmesh {
 
 /// Linear interpolation from a coarse axis to a fine one.
 struct Prolongation1D {
-    Axis coarse;                 ///< the coarse axis (the fine one when not coarsened).
-    bool identity = false;       ///< the axis is not coarsened.
-    std::vector<int> p0, p1;     ///< coarse parents of each fine index (p1 = -1: none).
-    std::vector<double> w0, w1;  ///< their weights.
+    Axis coarse;                                                ///< the coarse axis (the fine one when not coarsened).
+    bool identity = false;                                      ///< the axis is not coarsened.
+    std::vector<int> p0, p1;                                    ///< coarse parents of each fine index (p1 = -1: none).
+    std::vector<double> w0, w1;                                 ///< their weights.
     std::vector<std::vector<std::pair<int, double>>> children;  ///< fine (index, weight) per coarse index.
 
     Prolongation1D() = default;

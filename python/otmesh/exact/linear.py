@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import Optional
 
 import numpy as np
 
@@ -114,7 +113,7 @@ class LinearFeatures:
         Means of rho1 and rho2 over a period, and theta = theta1 theta2 (`theta1`).
     """
 
-    def __init__(self, rho1: Profile, rho2: Optional[Profile], direction):
+    def __init__(self, rho1: Profile, rho2: Profile | None, direction):
         p, q = lattice_direction(direction)
         self.direction = (p, q)
         norm = math.hypot(p, q)

@@ -8,7 +8,7 @@ function of one array works too (:func:`from_callable`).
 from __future__ import annotations
 
 import math
-from typing import Callable, Optional
+from typing import Callable
 
 import numpy as np
 
@@ -25,7 +25,7 @@ class Profile:
     profiles (needed by :func:`otmesh.exact.linear_features`), ``params`` for the built-ins.
     """
 
-    def __init__(self, core, description: str, period: Optional[float] = None, params=None):
+    def __init__(self, core, description: str, period: float | None = None, params=None):
         self._core = core
         self.description = description
         self.period = period
@@ -75,7 +75,7 @@ def rho_sech(alpha1: float, alpha2: float, a: float = 0.0) -> Profile:
 
 
 def periodic_shock(
-    amplitude: float, alpha: Optional[float] = None, period: float = 1 / math.sqrt(2), offset: float = 0.0
+    amplitude: float, alpha: float | None = None, period: float = 1 / math.sqrt(2), offset: float = 0.0
 ) -> Profile:
     """The periodic shock factor of ``ldf`` (section 3.2).
 
@@ -114,7 +114,7 @@ def periodic_shock(
     )
 
 
-def from_callable(f: Callable, period: Optional[float] = None, description: str = "") -> Profile:
+def from_callable(f: Callable, period: float | None = None, description: str = "") -> Profile:
     """A profile from a vectorised Python function ``f(s) -> rho`` (arrays in, arrays out).
 
     The values are checked on every call: an array of the same length, finite and > 0, else a
@@ -143,7 +143,7 @@ def from_callable(f: Callable, period: Optional[float] = None, description: str 
     return Profile(CallableProfile(checked), description or getattr(f, "__name__", "callable"), period=per)
 
 
-def as_profile(obj, period: Optional[float] = None) -> Profile:
+def as_profile(obj, period: float | None = None) -> Profile:
     """A :class:`Profile` from a profile, a positive number (a constant) or a callable."""
     if isinstance(obj, Profile):
         return obj

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
-from typing import Optional
 
 import numpy as np
 
 from .linear import linear_features
 from .profiles import periodic_shock, rho_sech
 from .radial import radial
+
 
 def _verdict(paper: str, exact: float) -> tuple[bool, str]:
     """Do the printed digits match the exact value (rounded or truncated)?"""
@@ -34,11 +34,14 @@ def _verdict(paper: str, exact: float) -> tuple[bool, str]:
     return False, "differs"
 
 
-def _row(section, quantity, paper, exact, approx: Optional[tuple[str, float]] = None, note="", why="", loose=None):
+def _row(section, quantity, paper, exact, approx: tuple[str, float] | None = None, note="", why="", loose=None):
     ok, verdict = _verdict(paper, exact)
     if not ok and loose is not None and abs(exact - float(paper)) <= loose * abs(float(paper)):
         # the paper states this one as an approximation ("approximately 1/4", "a scale factor of sqrt 5")
-        ok, verdict = True, f"agrees with the paper's 'approximately' (within {100 * abs(exact / float(paper) - 1):.2g}%)"
+        ok, verdict = (
+            True,
+            f"agrees with the paper's 'approximately' (within {100 * abs(exact / float(paper) - 1):.2g}%)",
+        )
     if not ok and why:
         verdict = f"differs: {why}"
     return {
@@ -95,6 +98,7 @@ def linear_rows() -> list[dict]:
     rows.append(_row(s, "theta2", "1.8", lf2.theta2, note="1.8 + O(exp(-25))"))
     rows.append(_row(s, "theta = theta1 theta2", "5.4", lf2.theta))
     q1 = [float(lf2.rho1(v)) for v in (0.0, L / 2)]
+    assert lf2.rho2 is not None
     q2 = [float(lf2.rho2(v)) for v in (0.0, L / 2)]
     regions = [
         ("1. first feature alone", 0, 1, "15.31"),
@@ -130,12 +134,23 @@ def radial_rows() -> list[dict]:
             else:
                 th_p, qsb_p = "5", "2.6"
             rows.append(
-                _row(s, f"theta [{tag}]", th_p, sol.theta, approx=("theteqn with gamma of gamar", theta_paper),
-                     note=f"exact gamma = {sol.gamma:.12g} (mass of f inside R*), gamar gives {gamma_paper:g}")
+                _row(
+                    s,
+                    f"theta [{tag}]",
+                    th_p,
+                    sol.theta,
+                    approx=("theteqn with gamma of gamar", theta_paper),
+                    note=f"exact gamma = {sol.gamma:.12g} (mass of f inside R*), gamar gives {gamma_paper:g}",
+                )
             )
             rows.append(
-                _row(s, f"Q_s at the boundary [{tag}]", qsb_p, qs_b,
-                     approx=("boundthet (theta + 1/theta)/2", sol.boundary_values()["qs_thet"]))
+                _row(
+                    s,
+                    f"Q_s at the boundary [{tag}]",
+                    qsb_p,
+                    qs_b,
+                    approx=("boundthet (theta + 1/theta)/2", sol.boundary_values()["qs_thet"]),
+                )
             )
             l10, l20 = sol.eigenvalues(np.array([0.0]))
             rows.append(_row(s, f"Q_s at the centre [{tag}]", "1", float(_qs(l10[0], l20[0]))))
@@ -144,30 +159,69 @@ def radial_rows() -> list[dict]:
                 est = qsmax_estimate(a1)
                 printed = "1.9" if a1 == 10 else "6.8"
                 rows.append(
-                    _row(s, f"max Q_s [{tag}]", printed, mx["qs"], approx=("qsmax (Q_s of QSbu at R = 2/sqrt(alpha2))", est),
-                         note=where + f"; the paper places it near R = 2/sqrt(alpha2) = {2 / math.sqrt(a2):.4g}",
-                         why="the paper's value is the estimate qsmax, not the maximum; the exact maximum is otmesh's")
+                    _row(
+                        s,
+                        f"max Q_s [{tag}]",
+                        printed,
+                        mx["qs"],
+                        approx=("qsmax (Q_s of QSbu at R = 2/sqrt(alpha2))", est),
+                        note=where + f"; the paper places it near R = 2/sqrt(alpha2) = {2 / math.sqrt(a2):.4g}",
+                        why="the paper's value is the estimate qsmax, not the maximum; the exact maximum is otmesh's",
+                    )
                 )
                 if a1 == 50:
                     rows.append(_row("4.4", f"max Q_s of the radial solution [{tag}]", "6.5", mx["qs"], note=where))
-                    rows.append(_row(s, f"radial stretch lambda1/lambda2 at max Q_s [{tag}]", "13", mx["stretch"],
-                                     note="the paper rounds 13.6 from qsmax; the exact stretch is at the exact maximum"))
-                    rows.append(_row(s, f"lambda at the centre, sqrt(theta/rho(0)) ~ 1/4 [{tag}]", "0.25",
-                                     float(l10[0]), approx=("sqrt(3/51)", math.sqrt(3 / 51)), loose=0.05,
-                                     note="the paper: 'approximately sqrt(3/51) ~ 1/4 the size'"))
+                    rows.append(
+                        _row(
+                            s,
+                            f"radial stretch lambda1/lambda2 at max Q_s [{tag}]",
+                            "13",
+                            mx["stretch"],
+                            note="the paper rounds 13.6 from qsmax; the exact stretch is at the exact maximum",
+                        )
+                    )
+                    rows.append(
+                        _row(
+                            s,
+                            f"lambda at the centre, sqrt(theta/rho(0)) ~ 1/4 [{tag}]",
+                            "0.25",
+                            float(l10[0]),
+                            approx=("sqrt(3/51)", math.sqrt(3 / 51)),
+                            loose=0.05,
+                            note="the paper: 'approximately sqrt(3/51) ~ 1/4 the size'",
+                        )
+                    )
             else:
                 printed = "3.1" if a1 == 10 else "5.1"
                 qa = float(sol._skew_of_R(np.array([a]))[0][0])
                 if a1 == 10:
                     rows.append(_row(s, f"Q_s at R = a [{tag}]", "3.1", qa))
-                    rows.append(_row(s, f"max Q_s [{tag}] (paper: at R = a)", printed, mx["qs"], note=where,
-                                     why="the maximum is not at R = a but slightly inside the ring, where Q_s = "
-                                     f"{mx['qs']:.4g} > Q_s(a) = {qa:.4g}"))
+                    rows.append(
+                        _row(
+                            s,
+                            f"max Q_s [{tag}] (paper: at R = a)",
+                            printed,
+                            mx["qs"],
+                            note=where,
+                            why="the maximum is not at R = a but slightly inside the ring, where Q_s = "
+                            f"{mx['qs']:.4g} > Q_s(a) = {qa:.4g}",
+                        )
+                    )
                 else:
-                    rows.append(_row(s, f"max Q_s [{tag}] (paper: just outside the ring)", printed, mx["qs"], note=where))
-                    rows.append(_row(s, f"inner scale sqrt(theta) ~ sqrt 5 [{tag}]", "2.236", float(l10[0]),
-                                     approx=("sqrt(theta)", math.sqrt(sol.theta)), loose=0.01,
-                                     note="exactly sqrt(theta/rho(0)), rho(0) = 1 + 50 sech^2(6.25) = 1.00075"))
+                    rows.append(
+                        _row(s, f"max Q_s [{tag}] (paper: just outside the ring)", printed, mx["qs"], note=where)
+                    )
+                    rows.append(
+                        _row(
+                            s,
+                            f"inner scale sqrt(theta) ~ sqrt 5 [{tag}]",
+                            "2.236",
+                            float(l10[0]),
+                            approx=("sqrt(theta)", math.sqrt(sol.theta)),
+                            loose=0.01,
+                            note="exactly sqrt(theta/rho(0)), rho(0) = 1 + 50 sech^2(6.25) = 1.00075",
+                        )
+                    )
     return rows
 
 
@@ -184,7 +238,9 @@ def format_table(rows: list[dict]) -> str:
     lines.append("-" * len(head))
     for r in rows:
         ap = "" if r["approximation"] is None else f"{r['approximation']['value']:.6g}"
-        lines.append(f"{r['section']:6} {r['quantity'][:64]:64} {r['paper']:>8} {r['exact']:17.12g} {ap:>14}  {r['verdict']}")
+        lines.append(
+            f"{r['section']:6} {r['quantity'][:64]:64} {r['paper']:>8} {r['exact']:17.12g} {ap:>14}  {r['verdict']}"
+        )
         if r["approximation"] is not None:
             lines.append(f"{'':6}   approximation: {r['approximation']['formula']}")
         if r["note"]:
