@@ -26,6 +26,7 @@ endif()
 find_package(Eigen3 3.4 CONFIG REQUIRED HINTS "${cmeel_prefix}")
 
 add_library(otmesh_core STATIC
+  cpp/src/vector.cpp
   cpp/src/grid.cpp
   cpp/src/layout.cpp
   cpp/src/density.cpp

@@ -16,7 +16,7 @@ template <int D>
 void bind_geometry_dim(py::module_& m) {
     m.def(
         "map_geometry",
-        [](const Grid<D>& g, CArray phi_full) {
+        [](const Grid<D>& g, CArray phi_full, bool jacobian) -> py::tuple {
             const Layout<D> lay(g);
             const otmesh::Vector phi = otmesh_bind::unknowns_of(lay, phi_full, "phi");
             auto shape = otmesh_bind::full_shape(g);
@@ -25,6 +25,13 @@ void bind_geometry_dim(py::module_& m) {
             for (int a = 0; a < D; ++a) {
                 X.emplace_back(shape);
                 p[std::size_t(a)] = X.back().mutable_data();
+            }
+            if (!jacobian) {
+                {
+                    py::gil_scoped_release release;
+                    map_geometry<D>(lay, phi.data(), p, nullptr);
+                }
+                return py::make_tuple(py::tuple(py::cast(X)), py::none());
             }
             shape.push_back(D);
             shape.push_back(D);
@@ -35,9 +42,9 @@ void bind_geometry_dim(py::module_& m) {
             }
             return py::make_tuple(py::tuple(py::cast(X)), J);
         },
-        py::arg("grid"), py::arg("phi").noconvert(),
+        py::arg("grid"), py::arg("phi").noconvert(), py::arg("jacobian") = true,
         "Nodes (a tuple of D arrays of the grid's shape) and the Jacobian J = I + H phi, shape "
-        "(n_0, ..., n_{D-1}, D, D), of x = xi + grad phi.");
+        "(n_0, ..., n_{D-1}, D, D), of x = xi + grad phi (None unless jacobian).");
     m.def(
         "cell_geometry",
         [](const Grid<D>& g, const std::vector<CArray>& nodes) {

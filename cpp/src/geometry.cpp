@@ -266,18 +266,24 @@ void map_geometry(const Layout<D>& lay, const double* phi, const std::array<doub
     map_on_unknowns(lay, phi, pts.data(), J.data());
     lay.points_to_full(pts.data(), X);
     if (!jac) return;
-    const std::size_t nf = lay.grid().full_size();
-    Vector comp(n), full(nf);
-    for (int a = 0; a < D; ++a)
-        for (int b = a; b < D; ++b) {
-            const int c = sym_index(D, a, b);
-            for (std::size_t k = 0; k < n; ++k) comp[k] = J[k * NJ + std::size_t(c)];
-            lay.to_full(comp.data(), full.data());
-            for (std::size_t k = 0; k < nf; ++k) {
-                jac[(k * D + std::size_t(a)) * D + std::size_t(b)] = full[k];
-                jac[(k * D + std::size_t(b)) * D + std::size_t(a)] = full[k];
-            }
+    // the full (D x D) Jacobian of every node: unknown nodes' entries, periodic copies repeated
+    const Grid<D>& g = lay.grid();
+    const std::size_t nf = g.full_size();
+    std::array<int, D> nn = g.nodes(), mm = g.unknowns();
+#pragma omp parallel for schedule(static) if (nf > 65536)
+    for (std::ptrdiff_t kf = 0; kf < std::ptrdiff_t(nf); ++kf) {
+        std::size_t rest = std::size_t(kf), ku = 0, stride = 1;
+        for (int a = D - 1; a >= 0; --a) {
+            const int i = int(rest % std::size_t(nn[std::size_t(a)])) % mm[std::size_t(a)];
+            rest /= std::size_t(nn[std::size_t(a)]);
+            ku += std::size_t(i) * stride;
+            stride *= std::size_t(mm[std::size_t(a)]);
         }
+        const double* src = J.data() + ku * NJ;
+        double* dst = jac + std::size_t(kf) * D * D;
+        for (int a = 0; a < D; ++a)
+            for (int b = 0; b < D; ++b) dst[a * D + b] = src[sym_index(D, a, b)];
+    }
 }
 
 template <int D>

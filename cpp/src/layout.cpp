@@ -96,53 +96,70 @@ Vector Layout<D>::coordinates() const {
 }
 
 namespace {
-/// Visit every full-grid node: f(full index, unknown index, which axes wrapped (bit a)).
+
+/// Visit every line of the full grid (all indices but the last): f(full line index, unknown line
+/// index, which of the first D - 1 axes wrapped (bit a)). Lines are independent: threaded.
 template <int D, class F>
-void for_each_full(const Grid<D>& g, const std::array<std::size_t, D>& ustride, F&& f) {
+void for_each_full_line(const Grid<D>& g, F&& f) {
     std::array<int, D> n = g.nodes(), m = g.unknowns();
-    std::array<int, D> i{};
-    const std::size_t total = g.full_size();
-    for (std::size_t k = 0; k < total; ++k) {
-        std::size_t u = 0;
+    std::size_t lines = 1;
+    for (int a = 0; a < D - 1; ++a) lines *= std::size_t(n[std::size_t(a)]);
+#pragma omp parallel for schedule(static) if (lines * std::size_t(n[D - 1]) > 65536)
+    for (std::ptrdiff_t L = 0; L < std::ptrdiff_t(lines); ++L) {
+        std::size_t rest = std::size_t(L), u = 0, ustride = 1;
         unsigned wrapped = 0;
-        for (int a = 0; a < D; ++a) {
-            int ia = i[std::size_t(a)];
-            if (ia >= m[std::size_t(a)]) {
-                ia -= m[std::size_t(a)];
+        for (int a = D - 2; a >= 0; --a) {
+            int i = int(rest % std::size_t(n[std::size_t(a)]));
+            rest /= std::size_t(n[std::size_t(a)]);
+            if (i >= m[std::size_t(a)]) {
+                i -= m[std::size_t(a)];
                 wrapped |= 1u << a;
             }
-            u += std::size_t(ia) * ustride[std::size_t(a)];
+            u += std::size_t(i) * ustride;
+            ustride *= std::size_t(m[std::size_t(a)]);
         }
-        f(k, u, wrapped);
-        for (int a = D - 1; a >= 0; --a) {
-            if (++i[std::size_t(a)] < n[std::size_t(a)]) break;
-            i[std::size_t(a)] = 0;
-        }
+        f(std::size_t(L), u, wrapped);
     }
 }
+
 }  // namespace
 
 template <int D>
 void Layout<D>::to_full(const double* u, double* full) const {
-    for_each_full<D>(grid_, stride_, [&](std::size_t k, std::size_t ku, unsigned) { full[k] = u[ku]; });
+    const std::size_t nl = std::size_t(grid_.axis(D - 1).n), ml = std::size_t(line_length());
+    for_each_full_line<D>(grid_, [&](std::size_t L, std::size_t Lu, unsigned) {
+        const double* src = u + Lu * ml;
+        double* dst = full + L * nl;
+        for (std::size_t j = 0; j < ml; ++j) dst[j] = src[j];
+        if (nl > ml) dst[ml] = src[0];  // periodic last axis: the copy of node 0
+    });
 }
 
 template <int D>
 void Layout<D>::points_to_full(const double* points, const std::array<double*, D>& full) const {
+    const std::size_t nl = std::size_t(grid_.axis(D - 1).n), ml = std::size_t(line_length());
     std::array<double, D> period{};
     for (int a = 0; a < D; ++a) period[std::size_t(a)] = grid_.axis(a).length();
-    for_each_full<D>(grid_, stride_, [&](std::size_t k, std::size_t ku, unsigned wrapped) {
-        for (int a = 0; a < D; ++a)
-            full[std::size_t(a)][k] =
-                points[ku * std::size_t(D) + std::size_t(a)] + ((wrapped >> a) & 1u ? period[std::size_t(a)] : 0.0);
+    for_each_full_line<D>(grid_, [&](std::size_t L, std::size_t Lu, unsigned wrapped) {
+        const double* src = points + Lu * ml * D;
+        for (int a = 0; a < D; ++a) {
+            const double shift = (wrapped >> a) & 1u ? period[std::size_t(a)] : 0.0;
+            double* dst = full[std::size_t(a)] + L * nl;
+            for (std::size_t j = 0; j < ml; ++j) dst[j] = src[j * D + std::size_t(a)] + shift;
+            if (nl > ml) dst[ml] = src[std::size_t(a)] + shift + (a == D - 1 ? period[std::size_t(a)] : 0.0);
+        }
     });
 }
 
 template <int D>
 Vector Layout<D>::to_unknown(const double* full) const {
     Vector u(size_);
-    for_each_full<D>(grid_, stride_, [&](std::size_t k, std::size_t ku, unsigned wrapped) {
-        if (!wrapped) u[ku] = full[k];
+    const std::size_t nl = std::size_t(grid_.axis(D - 1).n), ml = std::size_t(line_length());
+    for_each_full_line<D>(grid_, [&](std::size_t L, std::size_t Lu, unsigned wrapped) {
+        if (wrapped) return;
+        const double* src = full + L * nl;
+        double* dst = u.data() + Lu * ml;
+        for (std::size_t j = 0; j < ml; ++j) dst[j] = src[j];
     });
     return u;
 }

@@ -245,6 +245,14 @@ public:
         phi = trial;
     }
 
+    /// The state at (phi, s) for the equation itself (t = 1), evaluated into the solver's own
+    /// storage: what the returned mesh is, whatever the last Newton iterate was.
+    const MAState<D>& final_state(const Vector& phi, double s) {
+        disc_.evaluate(phi.data(), false, trial_);
+        if (trial_.admissible) disc_.residual(1.0, s, trial_);
+        return trial_;
+    }
+
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
     void set_base(const Vector& phi) { disc_.set_base(phi); }
 
@@ -367,14 +375,13 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         res.krylov_iterations += rep.krylov_iterations;
         // the final state, evaluated with the split phi = base + psi (before they are summed)
-        MAState<D> final_state;
-        solver.discretization().evaluate(phi.data(), false, final_state);
+        const MAState<D>& final_state = solver.final_state(phi, s);
         double rounding = 0.0;
         {
             // eps |psi| / h^2 from the stored unknown, eps |grad phi| / h from the nested
             // differences of the fixed part
             double pmax = 0.0, gmax = 1.0, inv_h2 = 0.0, inv_h = 0.0;
-            for (double v : phi) pmax = std::max(pmax, std::fabs(v));
+            pmax = max_abs(phi);
             for (int a = 0; a < D; ++a) {
                 const double h = g.axis(a).h();
                 inv_h2 += 1.0 / (h * h);
@@ -382,8 +389,7 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
             }
             rounding = 8.0 * 2.2e-16 * (pmax * inv_h2 + gmax * inv_h);
         }
-        if (!base.empty())
-            for (std::size_t k = 0; k < phi.size(); ++k) phi[k] += base[k];
+        if (!base.empty()) parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + base[k]; });
         if (!rep.converged && !finest) {
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;
@@ -400,16 +406,14 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
             res.min_det = st.min_det;
             res.min_corner_jacobian = st.min_corner;
             if (st.admissible) {
-                MAState<D> tmp = st;
-                solver.discretization().residual(1.0, s, tmp);
-                res.residual = max_abs(tmp.F);
+                res.residual = max_abs(st.F);
             } else {
                 res.residual = INFINITY;
             }
             res.rounding_level = rounding;
         }
     }
-    res.phi = phi;
+    res.phi = std::move(phi);
     res.log_theta_h = s;
     std::ostringstream msg;
     if (res.status == SolveStatus::Converged) {

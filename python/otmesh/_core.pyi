@@ -653,18 +653,18 @@ def make_grid(axes: collections.abc.Sequence[Axis]) -> Grid2 | Grid3:
 
 @typing.overload
 def map_geometry(
-    grid: Grid2, phi: numpy.typing.NDArray[numpy.float64]
-) -> tuple[tuple[numpy.typing.NDArray[numpy.float64], ...], numpy.typing.NDArray[numpy.float64]]:
+    grid: Grid2, phi: numpy.typing.NDArray[numpy.float64], jacobian: bool = True
+) -> tuple[tuple[numpy.typing.NDArray[numpy.float64], ...], numpy.typing.NDArray[numpy.float64] | None]:
     """
-    Nodes (a tuple of D arrays of the grid's shape) and the Jacobian J = I + H phi, shape (n_0, ..., n_{D-1}, D, D), of x = xi + grad phi.
+    Nodes (a tuple of D arrays of the grid's shape) and the Jacobian J = I + H phi, shape (n_0, ..., n_{D-1}, D, D), of x = xi + grad phi (None unless jacobian).
     """
 
 @typing.overload
 def map_geometry(
-    grid: Grid3, phi: numpy.typing.NDArray[numpy.float64]
-) -> tuple[tuple[numpy.typing.NDArray[numpy.float64], ...], numpy.typing.NDArray[numpy.float64]]:
+    grid: Grid3, phi: numpy.typing.NDArray[numpy.float64], jacobian: bool = True
+) -> tuple[tuple[numpy.typing.NDArray[numpy.float64], ...], numpy.typing.NDArray[numpy.float64] | None]:
     """
-    Nodes (a tuple of D arrays of the grid's shape) and the Jacobian J = I + H phi, shape (n_0, ..., n_{D-1}, D, D), of x = xi + grad phi.
+    Nodes (a tuple of D arrays of the grid's shape) and the Jacobian J = I + H phi, shape (n_0, ..., n_{D-1}, D, D), of x = xi + grad phi (None unless jacobian).
     """
 
 @typing.overload

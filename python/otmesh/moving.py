@@ -242,6 +242,7 @@ class PMA:
         v = np.ones(self.shape) if rho is None else self._rho(rho)
         full = self._phi_full()
         nodes, J = _core.map_geometry(self._grid, full)
+        assert J is not None
         det = np.linalg.det(J)
         w = np.ones(self.shape)
         for a in range(self.dim):

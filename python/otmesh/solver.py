@@ -199,7 +199,7 @@ def solve(
     raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
     seconds = time.perf_counter() - t0
     phi = raw.phi
-    nodes, _ = _core.map_geometry(grid, phi)
+    nodes, _ = _core.map_geometry(grid, phi, False)
     report = SolveReport(
         residual=float(raw.residual),
         iterations=int(raw.iterations),

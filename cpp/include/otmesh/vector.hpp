@@ -7,6 +7,12 @@
 /// one) is the first to touch its pages. A 3-D solve touches gigabytes for the first time;
 /// measured here, one thread touching 4 KiB pages costs 0.5 s per GiB, two threads touching huge
 /// pages 0.2 s. Write `Vector v(n, 0.0)` or call parallel_fill when zeros are needed.
+///
+/// Freed large blocks are kept in a bounded cache (BlockCache) and handed to the next allocation
+/// of the same size, so that repeated solves of one size (a time loop, a benchmark) do not fault
+/// and zero their working set again: up to a quarter of the machine's memory and at most 8 GiB
+/// (the environment variable OTMESH_CACHE_BYTES overrides it; 0 disables the cache), returned to
+/// the system by release_cached_memory().
 
 #include <cstddef>
 #include <cstdlib>
@@ -20,6 +26,30 @@
 #endif
 
 namespace otmesh {
+
+/// The cache of freed large blocks (see the file comment). Thread-safe.
+class BlockCache {
+public:
+    static BlockCache& instance();
+    /// A cached block of exactly `bytes` (a multiple of the huge page size), or null.
+    void* take(std::size_t bytes);
+    /// Keep a block for reuse; false if the cache is full (the caller frees it).
+    bool give(void* p, std::size_t bytes);
+    /// Free every cached block; returns the bytes released.
+    std::size_t release();
+    /// Bytes held now, and the most the cache holds.
+    std::size_t bytes() const;
+    std::size_t limit() const { return limit_; }
+
+private:
+    BlockCache();
+    struct Impl;
+    Impl* impl_;
+    std::size_t limit_ = 0;
+};
+
+/// Free the cached blocks (what a long-running program calls after its large solves).
+inline std::size_t release_cached_memory() { return BlockCache::instance().release(); }
 
 template <class T>
 struct PageAllocator {
@@ -35,6 +65,7 @@ struct PageAllocator {
         const std::size_t bytes = n * sizeof(T);
         if (bytes >= kThreshold) {
             const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+            if (void* cached = BlockCache::instance().take(rounded)) return static_cast<T*>(cached);
             void* p = std::aligned_alloc(kHugePage, rounded);
             if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -46,7 +77,14 @@ struct PageAllocator {
         if (!p) throw std::bad_alloc();
         return static_cast<T*>(p);
     }
-    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    void deallocate(T* p, std::size_t n) noexcept {
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes >= kThreshold) {
+            const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+            if (BlockCache::instance().give(p, rounded)) return;
+        }
+        std::free(p);
+    }
 
     /// Default-initialise (for double: leave undefined) instead of value-initialising.
     template <class U>
