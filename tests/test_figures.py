@@ -24,6 +24,7 @@ LABELS = [
     "blmesh",
     "blmesh2",
     "BL_lin_zoom",
+    "ring3d",
 ]
 
 
@@ -46,6 +47,10 @@ def test_make_figures_writes_pngs_and_index(tmp_path):
     assert done["metrics_example6b"]["numbers"]["theta"] == pytest.approx(1.4, rel=1e-4)
     # the Buckley-Leverett run behind blmesh: conservative and within [0, 1]
     assert abs(done["blmesh"]["numbers"]["mass error"]) < 1e-12
+    # the 3-D ring's theta: the mesh quadrature against the exact ball of equal volume (their
+    # integrals differ only by the sech^2 tail outside the ball, ~1e-30)
+    r3 = done["ring3d"]["numbers"]
+    assert r3["theta (mesh quadrature)"] == pytest.approx(r3["theta of the ball of equal volume (exact)"], rel=1e-5)
     # along the straight flank of the front the linear prediction holds (the paper's observation)
     assert done["BL_lin_zoom"]["numbers"]["low curvature vs J~"]["median_angle_deg"] < 3.0
 

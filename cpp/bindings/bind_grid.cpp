@@ -2,6 +2,7 @@
 
 #include "bindings.hpp"
 #include "otmesh/grid.hpp"
+#include "otmesh/vector.hpp"
 
 namespace py = pybind11;
 using namespace otmesh;
@@ -52,4 +53,9 @@ void otmesh_bind::bind_grid(py::module_& m) {
             throw std::invalid_argument("otmesh grids have 2 or 3 axes, got " + std::to_string(axes.size()));
         },
         py::arg("axes"), "A Grid2 or Grid3 from a list of axes.");
+    m.def("release_cached_memory", &release_cached_memory,
+          "Free the cache of large blocks kept for reuse between solves; returns the bytes freed.");
+    m.def(
+        "cached_memory", [] { return BlockCache::instance().bytes(); },
+        "Bytes held by the cache of large blocks kept for reuse between solves.");
 }

@@ -10,16 +10,14 @@ namespace {
 
 constexpr std::ptrdiff_t kParallelMin = 1 << 14;  // below this, threads cost more than they save
 
-/// sech^2(z) and tanh(z) without overflow.
+/// sech^2(z) and tanh(z) from one exponential, without overflow: with e = exp(-2|z|),
+/// sech^2 = 4 e / (1 + e)^2 (relative accuracy everywhere) and tanh = sign(z) (1 - e) / (1 + e)
+/// (absolute accuracy; near z = 0 it is small anyway).
 inline void sech2_tanh(double z, double& s2, double& t) {
-    t = std::tanh(z);
-    const double az = std::fabs(z);
-    if (az > 300.0) {
-        s2 = 0.0;
-    } else {
-        const double c = std::cosh(z);
-        s2 = 1.0 / (c * c);
-    }
+    const double e = std::exp(-2.0 * std::fabs(z));
+    const double d = 1.0 / (1.0 + e);
+    s2 = 4.0 * e * d * d;
+    t = std::copysign((1.0 - e) * d, z);
 }
 
 void require_finite(double v, const char* what) {

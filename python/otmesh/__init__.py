@@ -35,7 +35,7 @@ from . import (  # noqa: E402
 from .analysis import jacobian, skewness
 from .errors import ConvergenceError, MovingMeshError
 from .mesh import Mesh, MeshResult, SolveReport
-from .solver import solve
+from .solver import release_memory, solve
 
 __version__ = "0.1.0"
 
@@ -55,6 +55,7 @@ __all__ = [
     "densities",
     "jacobian",
     "skewness",
+    "release_memory",
     "solve",
     "__version__",
 ]

@@ -46,11 +46,13 @@ __all__: list[str] = [
     "ScalarFlux",
     "SechProfile",
     "SinusoidDensity",
+    "cached_memory",
     "cell_geometry",
     "integrate_density",
     "make_grid",
     "map_geometry",
     "nested_grids",
+    "release_cached_memory",
     "smooth_nodes",
     "solve_monge_ampere",
     "solver_memory_estimate",
@@ -644,6 +646,16 @@ def integrate_density(
 ) -> float:
     """
     Integral of rho over the physical domain (Gauss quadrature on each mesh cell).
+    """
+
+def cached_memory() -> int:
+    """
+    Bytes held by the cache of large blocks kept for reuse between solves.
+    """
+
+def release_cached_memory() -> int:
+    """
+    Free the cache of large blocks kept for reuse between solves; returns the bytes freed.
     """
 
 def make_grid(axes: collections.abc.Sequence[Axis]) -> Grid2 | Grid3:

@@ -62,6 +62,9 @@ CAPTIONS = {
     "Leverett problem at t = 0.4 (left), the solution (right).",
     "blmesh2": "The density function rho at t = 0.44 for the Buckley Leverett problem (left), and "
     "circumscribed ellipses of the Jacobian for the corresponding mesh (right).",
+    "ring3d": "(otmesh, beyond the paper) The 3-D ring (rho_sech with alpha1 = 10, alpha2 = 200, a = 0.25) "
+    "on the cube [-0.5, 0.5]^3 with Neumann conditions, 49^3 nodes: the computational slice through z = 0 (left) "
+    "and one through z = 0.15 (right), each coloured by Q_s.",
     "BL_lin_zoom": "A comparison of the eigenvalues of the Jacobian (red) with those corresponding to the "
     "linear solution (black) in a region of low curvature (left), and those corresponding to the radially "
     "symmetric solution in a region of high curvature (right).",
@@ -381,6 +384,31 @@ def fig_BL_lin_zoom(cache):
     }
 
 
+def fig_ring3d(cache):
+    """The 3-D ring: two slices of the 49^3 mesh with Q_s, and its agreement with the ball."""
+    rho = densities.ring(10.0, 200.0, 0.25)
+    m = solve(rho, n=49, domain=((-0.5, 0.5),) * 3)
+    fig, (a0, a1) = _fig()
+    plotting.plot_slice(m, axis=2, ax=a0)  # the plane z = 0 (a symmetry plane: nodes stay in it)
+    k = int(np.argmin(np.abs(m.zeta - 0.15)))
+    plotting.plot_slice(m, axis=2, index=k, ax=a1)
+    rs = (3 / (4 * math.pi)) ** (1 / 3)
+    sol = exact.radial(exact.rho_sech(10.0, 200.0, 0.25), rs, rs, dim=3)
+    q = analysis.skewness(m)
+    R = np.sqrt(m.x**2 + m.y**2 + m.z**2)
+    along = (R > 0.2) & (R < 0.3)
+    return fig, {
+        "nodes": "49 x 49 x 49",
+        "Newton steps on the finest grid": m.iterations,
+        "seconds": round(m.seconds, 2),
+        "theta (mesh quadrature)": m.theta,
+        "theta of the ball of equal volume (exact)": sol.theta,
+        "Q_s max along the ring": float(q[along].max()),
+        "exact Q_s max (ball)": sol.qs_max()["qs"],
+        "right slice": f"zeta = {m.zeta[k]:.3f}",
+    }
+
+
 FIGURES: dict[str, Callable] = {
     "fig1:map": fig_map,
     "R1": fig_R1,
@@ -398,6 +426,7 @@ FIGURES: dict[str, Callable] = {
     "blmesh": fig_blmesh,
     "blmesh2": fig_blmesh2,
     "BL_lin_zoom": fig_BL_lin_zoom,
+    "ring3d": fig_ring3d,
 }
 
 

@@ -13,7 +13,7 @@ from .densities import as_density
 from .errors import ConvergenceError
 from .mesh import MeshResult, SolveReport
 
-__all__ = ["MeshResult", "solve", "make_grid", "memory_available"]
+__all__ = ["MeshResult", "solve", "make_grid", "memory_available", "release_memory"]
 
 
 def make_grid(n, domain, bc):
@@ -53,6 +53,24 @@ def memory_available() -> int | None:
         return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
     except (ValueError, OSError, AttributeError):
         return None
+
+
+def release_memory() -> int:
+    """Return to the system the memory otmesh keeps between solves, and say how many bytes.
+
+    Large arrays freed by a solve are kept (up to a quarter of the machine's memory, at most
+    8 GiB; the environment variable OTMESH_CACHE_BYTES sets another limit, 0 none) so that the
+    next solve of the same size does not fault and zero its working set again. A long-running
+    program that has finished its large solves can give that memory back.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> _ = otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=65, domain=((-0.5, 0.5),) * 3)
+    >>> otmesh.release_memory() >= 0
+    True
+    """
+    return int(_core.release_cached_memory())
 
 
 def _check_memory(grid, opt) -> None:
