@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
             opt.krylov.restart = std::atoi(argv[++a]);
         else if (arg("--coarsest"))
             opt.coarsest_cells = std::atoi(argv[++a]);
+        else if (arg("--ratio"))
+            opt.nested_ratio = std::atof(argv[++a]);
         else if (arg("--coarse-rtol"))
             opt.coarse_rtol = std::atof(argv[++a]);
         else if (std::strcmp(argv[a], "--no-nested") == 0)
@@ -101,7 +103,7 @@ int main(int argc, char** argv) {
             std::printf(
                 "usage: otmesh-bench [--dim 2|3] [--density ring|blowup|both] [--n 65,129] [--repeat R]\n"
                 "                    [--rtol T] [--pre K] [--post K] [--cycle 1|2] [--restart M]\n"
-                "                    [--coarsest C] [--coarse-rtol T] [--no-nested] [--verbose]\n");
+                "                    [--coarsest C] [--ratio R] [--coarse-rtol T] [--no-nested] [--verbose]\n");
             return 0;
         } else {
             std::fprintf(stderr, "otmesh-bench: unknown argument %s (try --help)\n", argv[a]);

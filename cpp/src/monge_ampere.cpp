@@ -37,14 +37,18 @@ std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& opt)
     std::vector<Grid<D>> out{grid};
     if (!opt.nested) return out;
     const int floor_cells = std::max(2, opt.coarsest_cells);
+    // 2^(2/D): each coarser grid has a quarter of the next one's nodes in any dimension
+    const double ratio = opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
     while (true) {
         const Grid<D>& g = out.back();
         std::array<Axis, D> axes = g.axes;
         bool changed = false;
         for (auto& a : axes) {
-            const int half = (a.n - 1 + 1) / 2;
-            if (half >= floor_cells) {
-                a = a.with_nodes(half + 1);
+            const int cells = a.n - 1;
+            // halving keeps the grids nested (every other node); other ratios round
+            const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
+            if (coarse >= floor_cells && coarse < cells) {
+                a = a.with_nodes(coarse + 1);
                 changed = true;
             }
         }

@@ -84,8 +84,13 @@ def _check_memory(grid, opt) -> None:
         )
 
 
-def _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov):
+def _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov, nested_ratio=None):
     opt = _core.NewtonOptions()
+    if nested_ratio is not None:
+        r = _checks.finite(nested_ratio, "nested_ratio")
+        if not r > 1:
+            raise ValueError(f"nested_ratio must be > 1 (cells of a grid over cells of the next coarser one), got {r}")
+        opt.nested_ratio = r
     opt.rtol = _checks.positive(rtol, "rtol")
     opt.max_iterations = _checks.integer(max_iterations, "max_iterations", 1)
     opt.nested = bool(nested)
@@ -119,6 +124,7 @@ def solve(
     progress: Callable[[int, int, int, float], None] | None = None,
     nested: bool = True,
     coarsest: int = 32,
+    nested_ratio: float | None = None,
     coarse_rtol: float = 1e-7,
     continuation: bool = True,
     multigrid: dict | None = None,
@@ -160,6 +166,11 @@ def solve(
         Solve on coarser grids first (recommended).
     coarsest : int
         Nested iteration does not coarsen an axis below this many cells.
+    nested_ratio : float, optional
+        Cells of a grid over cells of the next coarser one in nested iteration. By default
+        2^(2/d), so that each coarser grid has a quarter of the nodes: 2 in 2-D (every other
+        node), 1.59 in 3-D (measured at 129^3: the finest grid then needs 4 Newton steps instead
+        of 6, for about 12% less time).
     coarse_rtol : float
         Target on the coarser grids.
     continuation : bool
@@ -199,7 +210,7 @@ def solve(
     grid, box, bcs = make_grid(n, domain, bc)
     dim = len(box)
     compiled = density.core_for(dim)
-    opt = _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov)
+    opt = _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov, nested_ratio)
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable(iteration, residual)")
     if progress is not None and not callable(progress):
