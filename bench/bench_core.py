@@ -4,12 +4,14 @@
                                [--compare OTHER_PYTHON]
 
 For each density and n it times ``otmesh.solve`` (rtol 1e-10, Neumann, [-1/2, 1/2]^dim: the ring
-(10, 200, a = 0.25) and the blow-up (50, 100)) and, in the same run, one Neumann Poisson solve by
-DCT-I (scipy.fft: forward transform, divide by the eigenvalues, inverse transform) on the same
+(10, 200, a = 0.25) and the blow-up (50, 100)) and, beside every solve, one Neumann Poisson solve
+by DCT-I (scipy.fft: forward transform, divide by the eigenvalues, inverse transform) on the same
 nodes: the work unit (WU), with scipy's default single worker (WU1) and with 2 workers (WU2; the
-solver uses both cores). Each case runs in a fresh process that solves ``--repeat`` times; the
-table shows medians, seconds per node, the ratios, and the peak memory the solve added to the
-process (MB and bytes per node).
+solver uses both cores). Each case runs in a fresh process that solves ``--repeat`` times, each
+solve right after its work units, so that a ratio compares timings taken together (this
+machine's cores are shared and its speed drifts); the table shows medians of seconds and of the
+ratios, seconds per node, and the peak memory the solve added to the process (MB and bytes per
+node; unreliable below about 10 MB, where the import's own peak hides it).
 
 ``--compare PYTHON`` runs every case also with another interpreter (say a virtual environment
 with an older otmesh), alternating the two run by run, and prints both medians and their ratio:
@@ -62,9 +64,12 @@ def single(a) -> None:
     a1, a2, ra = DENSITIES[a.density[0]]
     rho = otmesh.densities.ring(a1, a2, ra)
     n = a.n[0]
+    f = np.random.default_rng(0).standard_normal((n,) * a.dim)
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    out = {"seconds": []}
+    out: dict = {"seconds": [], "wu1": [], "wu2": []}
     for _ in range(a.repeat):
+        out["wu1"].append(median_time(lambda: dct_poisson(f, 1), 3))
+        out["wu2"].append(median_time(lambda: dct_poisson(f, 2), 3))
         t0 = time.perf_counter()
         m = otmesh.solve(rho, n=n, domain=((-0.5, 0.5),) * a.dim, rtol=a.rtol, check=False)
         out["seconds"].append(time.perf_counter() - t0)
@@ -109,7 +114,10 @@ def main(argv=None):
         f"# otmesh on {platform.machine()} {platform.processor() or ''}, Python {platform.python_version()}, "
         f"numpy {np.__version__}, scipy {scipy.__version__}; {a.dim}-D, rtol {a.rtol:g}"
     )
-    print(f"# medians of {a.repeat} solves per process; WU = one DCT-I Neumann Poisson solve of the same size")
+    print(
+        f"# medians of {a.repeat} solves per process, each after its work units; WU = one DCT-I Neumann Poisson "
+        "solve of the same size (ratio = median of the solves' ratios)"
+    )
     hdr = (
         f"{'density':8s} {'n':>5s} {'newton':>6s} {'krylov':>6s} {'seconds':>9s} {'s/node':>9s} "
         f"{'WU1 s':>8s} {'ratio1':>7s} {'WU2 s':>8s} {'ratio2':>7s} {'max|F|':>8s} {'MB':>7s} {'B/node':>7s}"
@@ -119,22 +127,23 @@ def main(argv=None):
     print(hdr)
     for name in a.density:
         for n in a.n:
-            f = np.random.default_rng(0).standard_normal((n,) * a.dim)
-            wu1 = median_time(lambda: dct_poisson(f, 1), max(5, a.repeat))
-            wu2 = median_time(lambda: dct_poisson(f, 2), max(5, a.repeat))
-            mine, other = [], []
+            mine, other, wu1, wu2 = [], [], [], []
             for _ in range(a.rounds if a.compare else 1):
                 r = run_case(sys.executable, a, name, n, a.repeat)
                 mine += r["seconds"]
+                wu1 += r["wu1"]
+                wu2 += r["wu2"]
                 if a.compare:
                     other += run_case(a.compare, a, name, n, a.repeat)["seconds"]
             sec = statistics.median(mine)
+            ratio1 = statistics.median([s / w for s, w in zip(mine, wu1)])
+            ratio2 = statistics.median([s / w for s, w in zip(mine, wu2)])
             nodes = n**a.dim
             flag = "" if r["converged"] else f"  ({r['status']})"
             line = (
                 f"{name:8s} {n:5d} {r['newton']:6d} {r['krylov']:6d} {sec:9.4f} {sec / nodes:9.2e} "
-                f"{wu1:8.4f} {sec / wu1:7.1f} {wu2:8.4f} {sec / wu2:7.1f} {r['residual']:8.1e} "
-                f"{r['added_kb'] / 1024:7.0f} {r['added_kb'] * 1024 / nodes:7.0f}"
+                f"{statistics.median(wu1):8.4f} {ratio1:7.1f} {statistics.median(wu2):8.4f} {ratio2:7.1f} "
+                f"{r['residual']:8.1e} {r['added_kb'] / 1024:7.0f} {r['added_kb'] * 1024 / nodes:7.0f}"
             )
             if a.compare:
                 so = statistics.median(other)
