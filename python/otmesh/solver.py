@@ -125,7 +125,7 @@ def solve(
     nested: bool = True,
     coarsest: int = 32,
     nested_ratio: float | None = None,
-    coarse_rtol: float = 1e-7,
+    coarse_rtol: float = 1e-4,
     continuation: bool = True,
     multigrid: dict | None = None,
     krylov: dict | None = None,
@@ -172,7 +172,8 @@ def solve(
         node), 1.59 in 3-D (measured at 129^3: the finest grid then needs 4 Newton steps instead
         of 6, for about 12% less time).
     coarse_rtol : float
-        Target on the coarser grids.
+        Target on the coarser grids (1e-4: far below the difference between consecutive grids'
+        solutions, which the next grid's first Newton steps remove anyway).
     continuation : bool
         Allow continuation in the density's strength when plain Newton fails.
     multigrid : dict, optional

@@ -35,7 +35,11 @@ struct NewtonOptions {
                                        ///< so each coarser grid has a quarter of the nodes (2 in 2-D;
                                        ///< in 3-D 1.59 starts the finest grid 2 Newton steps closer
                                        ///< than halving, at a fraction of the cost).
-    double coarse_rtol = 1e-7;         ///< target on the coarser grids (never below rtol).
+    double coarse_rtol = 1e-4;         ///< target on the coarser grids (never below rtol): far below the
+                                       ///< O(1) to O(h^2) difference between consecutive grids'
+                                       ///< solutions, which the finer grid's first steps remove anyway
+                                       ///< (measured: the finest grid's Newton and Krylov counts are
+                                       ///< the same as with 1e-7, the coarse grids' 20-30% lower).
     int max_continuation_steps = 200;  ///< continuation steps in t before giving up.
     int continuation_newton = 12;      ///< Newton steps allowed per continuation step.
     double armijo = 1e-4;              ///< sufficient-decrease constant of the line search.
