@@ -79,6 +79,7 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readwrite("armijo", &NewtonOptions::armijo)
         .def_readwrite("min_step", &NewtonOptions::min_step)
         .def_readwrite("forcing_max", &NewtonOptions::forcing_max)
+        .def_readwrite("reuse_preconditioner", &NewtonOptions::reuse_preconditioner)
         .def_readwrite("multigrid", &NewtonOptions::multigrid)
         .def_readwrite("krylov", &NewtonOptions::krylov);
     py::class_<LevelReport>(m, "LevelReport", "What happened on one grid of the nested iteration.")

@@ -104,7 +104,8 @@ void MADiscretization<D>::residual(double t, double s, MAState<D>& st) const {
 }
 
 template <int D>
-void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P) const {
+void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P,
+                                    bool stencil) const {
     if (P.size() != layout_->size() || P.pattern() != StencilPattern::Edges)
         P = Stencil<D, float>(layout_, StencilPattern::Edges);
     const std::size_t n = layout_->size();
@@ -155,6 +156,7 @@ void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperat
         const double tr = t / st.rho[k];
         double diag = 0.0;
         for (int a = 0; a < D; ++a) op.b_[std::size_t(a)][k] = tr * st.grad[k * D + std::size_t(a)];
+        if (!stencil) continue;
         for (int a = 0; a < D; ++a) {
             const double bk = op.b_[std::size_t(a)][k];
             const double aa = A[sym_index(D, a, a)] * ih2[a];
@@ -172,7 +174,7 @@ void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperat
         }
         c[centre][k] = float(diag);
     }
-    P.fold();
+    if (stencil) P.fold();
 }
 
 template <int D>

@@ -149,11 +149,15 @@ public:
                 return out;
             }
             // --- Newton direction from the bordered system [L -1; w^T/|W| 0] (delta, sigma) = (-F, 0)
-            disc_.linearize(st_, t, op_, L_);
-            if (mg_)
-                mg_->compute(L_);
-            else
+            // near the solution the operator changes by O(max |F|) between steps: the previous
+            // step's preconditioner is as good, and its setup is skipped
+            const bool rebuild = !mg_ || !(fmax < opt_.reuse_preconditioner) || last_t_ != t;
+            disc_.linearize(st_, t, op_, L_, rebuild);
+            if (!mg_)
                 mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
+            else if (rebuild)
+                mg_->compute(L_);
+            last_t_ = t;
             Multigrid<D, float>& mg = *mg_;
             parallel_set(n, rhs.data(), [&](std::size_t k) { return -st_.F[k]; });
             rhs[n] = 0.0;
@@ -288,6 +292,7 @@ private:
     MAState<D> st_, trial_;
     Vector r0_;
     int krylov_ = 0;
+    double last_t_ = -1.0;
 };
 
 }  // namespace

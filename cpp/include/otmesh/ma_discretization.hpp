@@ -85,8 +85,10 @@ public:
     /// st.F = t log rho + log det J - s (requires an admissible evaluated state).
     void residual(double t, double s, MAState<D>& st) const;
     /// The linearisation of F at st (evaluated with gradient): the exact operator into op, and
-    /// the same operator as a folded float stencil into P (the preconditioner's fine level).
-    void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P) const;
+    /// (when `stencil`) the same operator as a folded float stencil into P (the
+    /// preconditioner's fine level).
+    void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P,
+                   bool stencil = true) const;
     /// Largest alpha in (0, inf] with I + H_h(phi + a delta) positive definite at all nodes for
     /// all a in [0, alpha), given J at phi in st: at each node 1 / max(0, -mu_min), mu_min the
     /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp).
