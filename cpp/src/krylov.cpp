@@ -3,6 +3,7 @@
 #include "otmesh/reduce.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,6 +25,42 @@ void axpy(double alpha, const Vector& x, Vector& y) {
     double* py = y.data();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::ptrdiff_t k = 0; k < n; ++k) py[k] += alpha * px[k];
+}
+
+/// h[i] = <V[i], w> for i < count, in one pass over w (blocked as blocked_sum, so the result does
+/// not depend on the number of threads).
+void multi_dot(const std::vector<Vector>& V, int count, const Vector& w, double* h) {
+    constexpr std::size_t kBlock = 4096;
+    const std::size_t n = w.size(), nb = (n + kBlock - 1) / kBlock;
+    std::vector<double> part(nb * std::size_t(count));
+    const double* pw = w.data();
+#pragma omp parallel for schedule(static) if (n > std::size_t(kParallelMin))
+    for (std::ptrdiff_t b = 0; b < std::ptrdiff_t(nb); ++b) {
+        const std::size_t k0 = std::size_t(b) * kBlock, k1 = std::min(n, k0 + kBlock);
+        for (int i = 0; i < count; ++i) {
+            const double* pv = V[std::size_t(i)].data();
+            double s = 0.0;
+            for (std::size_t k = k0; k < k1; ++k) s += pv[k] * pw[k];
+            part[std::size_t(b) * std::size_t(count) + std::size_t(i)] = s;
+        }
+    }
+    for (int i = 0; i < count; ++i) {
+        double s = 0.0;
+        for (std::size_t b = 0; b < nb; ++b) s += part[b * std::size_t(count) + std::size_t(i)];
+        h[i] = s;
+    }
+}
+
+/// w -= sum_i h[i] V[i] for i < count, in one pass over w.
+void multi_axpy(const std::vector<Vector>& V, int count, const double* h, Vector& w) {
+    const std::ptrdiff_t n = std::ptrdiff_t(w.size());
+    double* pw = w.data();
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+        double s = 0.0;
+        for (int i = 0; i < count; ++i) s += h[i] * V[std::size_t(i)][std::size_t(k)];
+        pw[k] -= s;
+    }
 }
 
 void scaled(const Vector& x, double alpha, Vector& y) {
@@ -63,6 +100,7 @@ KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vect
             if (v.size() != n) v.resize(n);
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + 1, m);
     Eigen::VectorXd cs(m), sn(m), g(m + 1);
+    std::vector<double> hcol(std::size_t(m) + 1);
     Vector& r = work.r;
     Vector& w = work.w;
     r.resize(n);
@@ -88,13 +126,13 @@ KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vect
             M(V[std::size_t(k)].data(), Z[std::size_t(k)].data());
             A(Z[std::size_t(k)].data(), w.data());
             ++res.iterations;
-            // modified Gram-Schmidt, twice for stability (cheap next to a multigrid cycle)
-            for (int pass = 0; pass < 2; ++pass)
-                for (int i = 0; i <= k; ++i) {
-                    const double h = dot(V[std::size_t(i)], w);
-                    H(i, k) += h;
-                    axpy(-h, V[std::size_t(i)], w);
-                }
+            // classical Gram-Schmidt twice (CGS2: as stable as modified Gram-Schmidt, with each
+            // pass one sweep of dot products and one of updates over the basis)
+            for (int pass = 0; pass < 2; ++pass) {
+                multi_dot(V, k + 1, w, hcol.data());
+                multi_axpy(V, k + 1, hcol.data(), w);
+                for (int i = 0; i <= k; ++i) H(i, k) += hcol[std::size_t(i)];
+            }
             const double hn = std::sqrt(dot(w, w));
             H(k + 1, k) = hn;
             if (int(V.size()) <= k + 1) V.emplace_back(n);

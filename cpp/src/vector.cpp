@@ -47,17 +47,6 @@ void* BlockCache::take(std::size_t bytes) {
             impl_->blocks.erase(it);
             return p;
         }
-    // a miss: the solve has moved to a larger grid, whose arrays the smaller cached blocks (a
-    // coarser grid's) cannot serve; free them rather than hold them beside the new working set
-    for (auto it = impl_->blocks.begin(); it != impl_->blocks.end();) {
-        if (it->first < bytes) {
-            std::free(it->second);
-            impl_->bytes -= it->first;
-            it = impl_->blocks.erase(it);
-        } else {
-            ++it;
-        }
-    }
     return nullptr;
 }
 

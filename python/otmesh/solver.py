@@ -76,6 +76,8 @@ def release_memory() -> int:
 def _check_memory(grid, opt) -> None:
     need = int(_core.solver_memory_estimate(grid, opt))
     have = memory_available()
+    if have is not None:
+        have += int(_core.cached_memory())  # blocks kept from earlier solves are ours to reuse
     if have is not None and need > have:
         nodes = " x ".join(str(v) for v in grid.nodes)
         raise ValueError(

@@ -10,9 +10,7 @@
 ///
 /// Freed large blocks are kept in a bounded cache (BlockCache) and handed to the next allocation
 /// of the same size, so that repeated solves of one size (a time loop, a benchmark) do not fault
-/// and zero their working set again (an allocation that finds no block of its size frees the
-/// smaller ones: a coarser grid's, which would only sit beside the finer grid's working set):
-/// up to a quarter of the machine's memory and at most 8 GiB
+/// and zero their working set again: up to a quarter of the machine's memory and at most 8 GiB
 /// (the environment variable OTMESH_CACHE_BYTES overrides it; 0 disables the cache), returned to
 /// the system by release_cached_memory().
 
