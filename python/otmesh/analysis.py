@@ -517,7 +517,7 @@ def summary(m) -> dict:
     --------
     >>> import otmesh
     >>> s = summary(otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=33, domain=((-0.5, 0.5),) * 2))
-    >>> s["tangled_cells"], s["skewness"]["min"] >= 1
+    >>> s["tangled_cells"], s["skewness"]["min"] > 1 - 1e-12  # Q_s >= 1 (AM-GM), up to rounding
     (0, True)
     """
     if not _is_result(m):
