@@ -85,6 +85,13 @@ using Clock = std::chrono::steady_clock;
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
 
+/// A coarse grid of nested iteration that started from the next coarser one's solution is
+/// solved until max |F| is this fraction of the residual the finer grid will start from. That
+/// residual is the difference of the two grids' truncation errors, O(h^2): predicted as this
+/// grid's own starting residual times (h_fine / h)^2. Solving further would remove error the
+/// interpolation to the finer grid brings back anyway; this fraction leaves at most a tenth of it.
+constexpr double kNestedFraction = 0.1;
+
 double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
 
 double norm2(const Vector& v) {
@@ -120,9 +127,9 @@ public:
         double residual = 0.0;
     };
 
-    /// Newton from (phi, s) at strength t to max |F| <= tol within maxit steps. On return
-    /// (phi, s) hold the last accepted iterate.
-    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history) {
+    /// Newton from (phi, s) at strength t to max |F| <= max(tol, rel * (max |F| at the start))
+    /// within maxit steps. On return (phi, s) hold the last accepted iterate.
+    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0) {
         Outcome out;
         disc_.evaluate(phi.data(), true, st_);
         if (!st_.admissible) {
@@ -140,6 +147,7 @@ public:
             out.residual = fmax;
             if (history) history->push_back(fmax);
             if (cb_) cb_(level_, nlevels_, it, fmax);
+            if (it == 0) tol = std::max(tol, rel * fmax);
             if (fmax <= tol) {
                 out.status = SolveStatus::Converged;
                 return out;
@@ -328,7 +336,13 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
             base = phi;
             solver.set_base(base);
             phi = filled(g.size(), 0.0);
-            o = solver.newton(phi, s, 1.0, tol, opt.max_iterations, hist);
+            double shrink = 0.0;  // (h_fine / h)^2 of the coarsest axis refinement to the next grid
+            if (!finest)
+                for (int a = 0; a < D; ++a) {
+                    const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
+                    shrink = std::max(shrink, q * q);
+                }
+            o = solver.newton(phi, s, 1.0, tol, opt.max_iterations, hist, finest ? 0.0 : kNestedFraction * shrink);
         } else {
             phi = filled(g.size(), 0.0);
             s = solver.initial_s(phi);

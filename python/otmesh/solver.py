@@ -175,7 +175,10 @@ def solve(
         of 6, for about 12% less time).
     coarse_rtol : float
         Target on the coarser grids (1e-4: far below the difference between consecutive grids'
-        solutions, which the next grid's first Newton steps remove anyway).
+        solutions, which the next grid's first Newton steps remove anyway). A coarser grid that
+        starts from the previous one's solution stops earlier, at a tenth of the residual the
+        next grid is predicted to start from (its own starting residual times (h_next / h)^2,
+        the O(h^2) difference of truncation errors), when that is larger.
     continuation : bool
         Allow continuation in the density's strength when plain Newton fails.
     multigrid : dict, optional

@@ -41,6 +41,9 @@ struct NewtonOptions {
                                          ///< solutions, which the finer grid's first steps remove anyway
                                          ///< (measured: the finest grid's Newton and Krylov counts are
                                          ///< the same as with 1e-7, the coarse grids' 20-30% lower).
+                                         ///< A grid that starts from a coarser one's solution stops
+                                         ///< earlier, at a tenth of the residual the next grid is
+                                         ///< predicted to start from, when that is larger.
     int max_continuation_steps = 200;    ///< continuation steps in t before giving up.
     int continuation_newton = 12;        ///< Newton steps allowed per continuation step.
     double armijo = 1e-4;                ///< sufficient-decrease constant of the line search.
