@@ -131,10 +131,16 @@ public:
     /// within maxit steps. On return (phi, s) hold the last accepted iterate.
     Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0) {
         Outcome out;
-        disc_.evaluate(phi.data(), true, st_);
+        // the state of phi may already be at hand (make_admissible, initial_s)
+        if (!current_) disc_.evaluate(phi.data(), true, st_);
+        current_ = false;
+        // on every return st_ is the state of (phi, s) at strength t (see final_state)
+        last_phi_ = &phi;
+        last_t_eval_ = t;
         if (!st_.admissible) {
             out.status = SolveStatus::NotAdmissible;
             out.residual = INFINITY;
+            last_s_ = s;
             return out;
         }
         disc_.residual(t, s, st_);
@@ -150,10 +156,12 @@ public:
             if (it == 0) tol = std::max(tol, rel * fmax);
             if (fmax <= tol) {
                 out.status = SolveStatus::Converged;
+                last_s_ = s;
                 return out;
             }
             if (it >= maxit) {
                 out.status = SolveStatus::MaxIterations;
+                last_s_ = s;
                 return out;
             }
             // --- Newton direction from the bordered system [L -1; w^T/|W| 0] (delta, sigma) = (-F, 0)
@@ -223,13 +231,14 @@ public:
             ++out.iterations;
             if (!accepted) {
                 out.status = fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed;
+                last_s_ = s;
                 return out;
             }
             // pin the additive constant: weighted mean of phi is zero (F does not see it)
             const double mean = blocked_sum(n, [&](std::size_t k) { return w_[k] * trial_phi[k]; }) / volume_;
             parallel_set(n, phi.data(), [&](std::size_t k) { return trial_phi[k] - mean; });
             s += alpha * dsigma;
-            std::swap(st_, trial_);
+            std::swap(st_, trial_);  // phi differs from trial_phi by a constant, which F does not see
             // near the solution each step must at least halve max |F|; twice failing to is
             // rounding error, not a hard problem
             const double fnew = max_abs(st_.F);
@@ -238,6 +247,7 @@ public:
                 out.residual = fnew;
                 if (history) history->push_back(fnew);
                 out.status = SolveStatus::Stagnated;
+                last_s_ = s;
                 return out;
             }
             fprev = fmax;
@@ -246,24 +256,32 @@ public:
 
     /// Scale phi towards the identity (phi -> beta phi, beta in (0, 1]) until the map is
     /// admissible: I + beta H is positive definite for all beta below the first crossing, so
-    /// start at 0.9 of it and halve while cells still fold.
+    /// start at 0.9 of it and halve while cells still fold. The state of the result is kept for
+    /// the first Newton step, which starts from it (set_base(phi) with a zero unknown is the same
+    /// map).
     void make_admissible(Vector& phi) {
-        disc_.evaluate(phi.data(), false, st_);
+        disc_.evaluate(phi.data(), true, st_);
+        current_ = st_.admissible;
         if (st_.admissible) return;
         Vector zero = filled(phi.size(), 0.0), trial(phi.size());
         disc_.evaluate(zero.data(), false, st_);
         double beta = std::min(1.0, 0.9 * disc_.max_admissible_step(st_, phi.data()));
         for (int k = 0; k < 60; ++k, beta *= 0.5) {
             for (std::size_t q = 0; q < phi.size(); ++q) trial[q] = beta * phi[q];
-            disc_.evaluate(trial.data(), false, st_);
+            disc_.evaluate(trial.data(), true, st_);
             if (st_.admissible) break;
         }
+        current_ = st_.admissible;
         phi = trial;
     }
 
     /// The state at (phi, s) for the equation itself (t = 1), evaluated into the solver's own
-    /// storage: what the returned mesh is, whatever the last Newton iterate was.
+    /// storage: what the returned mesh is, whatever the last Newton iterate was. When phi is
+    /// the vector the last Newton call returned, at t = 1 and the s it returned, that call's
+    /// state is this state (up to the constant removed from phi) and is not evaluated again.
     const MAState<D>& final_state(const Vector& phi, double s) {
+        if (&phi == last_phi_ && last_t_eval_ == 1.0 && st_.admissible && st_.F.size() == phi.size() && s == last_s_)
+            return st_;
         disc_.evaluate(phi.data(), false, trial_);
         if (trial_.admissible) disc_.residual(1.0, s, trial_);
         return trial_;
@@ -278,6 +296,7 @@ public:
 
     /// Initial s for phi = 0: log of the weighted mean of rho at the grid nodes.
     double initial_s(const Vector& phi) {
+        // without the gradient: a density that fails is reported at the grid's own points
         disc_.evaluate(phi.data(), false, st_);
         if (!st_.admissible) return 0.0;
         double m = 0.0;
@@ -300,7 +319,10 @@ private:
     MAState<D> st_, trial_;
     Vector r0_;
     int krylov_ = 0;
-    double last_t_ = -1.0;
+    double last_t_ = -1.0;              ///< the strength the preconditioner was built for.
+    bool current_ = false;              ///< st_ is the state (with gradient) of the next newton's phi.
+    const Vector* last_phi_ = nullptr;  ///< the phi of the last newton call, its strength and s
+    double last_t_eval_ = -1.0, last_s_ = 0.0;
 };
 
 }  // namespace
