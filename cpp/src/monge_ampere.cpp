@@ -11,6 +11,7 @@
 #include "otmesh/ma_discretization.hpp"
 #include "otmesh/reduce.hpp"
 #include "otmesh/stencil.hpp"
+#include "otmesh/symmetric.hpp"
 
 namespace otmesh {
 
@@ -352,6 +353,9 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
         Vector base;  // phi = base + (Newton's unknown)
+        // plain Newton that has not converged within twice a continuation step's allowance is
+        // not going to: the rest of the grid's steps go to continuation
+        const int plain_max = std::min(opt.max_iterations, 2 * opt.continuation_newton);
         if (have_guess) {
             phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
             solver.make_admissible(phi);
@@ -364,55 +368,60 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
                     const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
                     shrink = std::max(shrink, q * q);
                 }
-            o = solver.newton(phi, s, 1.0, tol, opt.max_iterations, hist, finest ? 0.0 : kNestedFraction * shrink);
+            o = solver.newton(phi, s, 1.0, tol, plain_max, hist, finest ? 0.0 : kNestedFraction * shrink);
         } else {
             phi = filled(g.size(), 0.0);
             s = solver.initial_s(phi);
-            o = solver.newton(phi, s, 1.0, tol, std::min(opt.max_iterations, 2 * opt.continuation_newton), hist);
+            o = solver.newton(phi, s, 1.0, tol, plain_max, hist);
         }
         rep.newton_iterations += o.iterations;
         if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-            opt.max_continuation_steps > 0) {
-            // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0)
+            opt.max_continuation_steps > 0 && rep.newton_iterations < opt.max_iterations) {
+            // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
+            // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
+            // strength is kept: it is returned if continuation does not reach t = 1.
             Vector cphi = filled(g.size(), 0.0), save;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s;
             solver.set_base({});
             int steps = 0;
-            bool ok = true;
+            bool reached = false;
+            typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
-                if (steps >= opt.max_continuation_steps || dt < 1e-4) {
-                    ok = false;
-                    break;
-                }
+                const int left = opt.max_iterations - rep.newton_iterations;
+                if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
                 const double tn = std::min(1.0, t + dt);
                 save = cphi;
                 save_s = cs;
                 const double ctol = tn < 1.0 ? std::max(tol, 1e-4) : tol;
-                const int cmax = tn < 1.0 ? opt.continuation_newton : opt.max_iterations;
+                const int cmax = std::min(left, tn < 1.0 ? opt.continuation_newton : opt.max_iterations);
                 auto co = solver.newton(cphi, cs, tn, ctol, cmax, nullptr);
                 rep.newton_iterations += co.iterations;
-                if (co.status == SolveStatus::Converged) {
+                // at full strength, a stall at the rounding level is the end of the path too
+                const bool done =
+                    co.status == SolveStatus::Converged || (tn == 1.0 && co.status == SolveStatus::Stagnated);
+                if (done) {
                     t = tn;
                     ++steps;
                     if (co.iterations <= 4) dt = std::min(1.0, 2.0 * dt);
-                    o = co;
+                    last = co;
                 } else {
                     cphi = save;
                     cs = save_s;
                     dt *= 0.5;
-                    o = co;
                 }
+                reached = done && tn == 1.0;
             }
             rep.continuation_steps = steps;
-            if (ok && t >= 1.0) {
+            if (reached && !(last.residual > o.residual)) {
                 phi = cphi;
                 s = cs;
                 base.clear();
-                o.status = SolveStatus::Converged;
+                o = last;
             } else {
+                // keep the plain iterate, whose residual at t = 1 is known (o.residual)
+                solver.set_base(base);
                 o.status = SolveStatus::ContinuationFailed;
             }
-            if (finest && hist) hist->push_back(solver.state().F.empty() ? INFINITY : max_abs(solver.state().F));
         }
         rep.krylov_iterations = solver.krylov_iterations();
         rep.residual = o.residual;
@@ -432,7 +441,33 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
                 inv_h2 += 1.0 / (h * h);
                 inv_h += 1.0 / h;
             }
-            rounding = 8.0 * 2.2e-16 * (pmax * inv_h2 + gmax * inv_h);
+            // a rounding error dJ in J moves log det J by tr(J^-1 dJ): up to |dJ| tr(J^-1) (J is
+            // positive definite), large where the mesh is nearly degenerate
+            double amp = 1.0;
+            if (final_state.admissible) {
+                const std::size_t nn = final_state.det.size();
+                const double* jac = final_state.jac.data();
+                for (std::size_t k = 0; k < nn; ++k) {
+                    double adj[sym_size(D)];
+                    sym_adjugate<D>(jac + k * std::size_t(sym_size(D)), adj);
+                    double tr = 0.0;
+                    for (int a = 0; a < D; ++a) tr += adj[sym_index(D, a, a)];
+                    amp = std::max(amp, tr / final_state.det[k]);
+                }
+            }
+            rounding = 8.0 * 2.2e-16 * (pmax * inv_h2 + gmax * inv_h) * amp;
+            // the density itself resolves positions only to eps |x|: log rho is known to
+            // eps |x| |grad log rho| (what limits a box far from the origin)
+            const MAState<D>& ns = solver.state();
+            if (ns.admissible && ns.grad.size() == ns.x.size() && ns.rho.size() * D == ns.x.size()) {
+                double dens = 0.0;
+                for (std::size_t k = 0; k < ns.rho.size(); ++k)
+                    for (int a = 0; a < D; ++a) {
+                        const std::size_t q = k * D + std::size_t(a);
+                        dens = std::max(dens, std::abs(ns.x[q]) * std::abs(ns.grad[q] / ns.rho[k]));
+                    }
+                rounding += 4.0 * 2.2e-16 * dens;
+            }
         }
         if (!base.empty()) parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + base[k]; });
         if (!rep.converged && !finest) {
@@ -455,6 +490,8 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
             } else {
                 res.residual = INFINITY;
             }
+            // the history ends with the returned mesh's residual
+            if (res.history.empty() || res.history.back() != res.residual) res.history.push_back(res.residual);
             res.rounding_level = rounding;
         }
     }

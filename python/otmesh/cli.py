@@ -262,7 +262,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="the box: X0 X1 Y0 Y1 (2-D) or X0 X1 Y0 Y1 Z0 Z1 (3-D); default depends on --density",
     )
     s.add_argument("--rtol", type=float, default=1e-10, help="target max |F| (default 1e-10)")
-    s.add_argument("--max-iterations", type=int, default=50, help="Newton steps per grid (default 50)")
+    s.add_argument(
+        "--max-iterations", type=int, default=200, help="Newton steps per grid, continuation included (default 200)"
+    )
     s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
     o = mp.add_argument_group("output")
     o.add_argument(

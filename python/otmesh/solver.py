@@ -120,7 +120,7 @@ def solve(
     bc="neumann",
     *,
     rtol: float = 1e-10,
-    max_iterations: int = 50,
+    max_iterations: int = 200,
     check: bool = True,
     callback: Callable[[int, float], None] | None = None,
     progress: Callable[[int, int, int, float], None] | None = None,
@@ -156,7 +156,8 @@ def solve(
     rtol : float
         Target for max |F|, F = log rho + log det(I + H phi) - log theta_h.
     max_iterations : int
-        Newton steps allowed on each grid.
+        Newton steps allowed on each grid, continuation included (plain Newton gets at most
+        twice a continuation step's 12 before continuation takes over).
     check : bool
         Raise :class:`ConvergenceError` if the target is not reached (else return a result with
         ``converged=False``; its mesh is still untangled).

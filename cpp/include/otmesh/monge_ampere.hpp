@@ -28,7 +28,7 @@
 namespace otmesh {
 
 struct NewtonOptions {
-    int max_iterations = 50;             ///< Newton steps allowed on each grid.
+    int max_iterations = 200;            ///< Newton steps allowed on each grid, continuation included.
     double rtol = 1e-10;                 ///< target for max |F| on the finest grid.
     bool nested = true;                  ///< nested iteration from coarser grids.
     int coarsest_cells = 32;             ///< nested iteration never coarsens an axis below this.

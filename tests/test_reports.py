@@ -1,0 +1,80 @@
+"""A solve's report describes the mesh it returns, converged or not (issue 10, "honest reports")."""
+
+import numpy as np
+import pytest
+
+import otmesh
+from otmesh.errors import ConvergenceError
+
+# A strong, off-centre bump on an odd-sized box: plain Newton fails on every grid and
+# continuation does not reach full strength within the default Newton budget. (Before the fix
+# the solve reported residual = inf and an invalid mesh, and dropped its full-strength iterate.)
+HARD = dict(
+    rho=otmesh.densities.ring(343.4, 10.97, 0.0, centre=(1.41, 0.5308)),
+    n=64,
+    domain=((0.0, 1.846), (0.0, 1.846)),
+    rtol=1e-12,
+)
+
+
+def recomputed_residual(m) -> float:
+    """max |log rho(x) + log det J - log theta_h| from the returned mesh alone."""
+    J = m.jacobian
+    det = np.linalg.det(J)
+    rho = m.density(*m.nodes)
+    return float(np.max(np.abs(np.log(rho) + np.log(det) - np.log(m.theta_h))))
+
+
+def test_unconverged_result_is_a_valid_mesh_with_its_own_residual():
+    m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], rtol=HARD["rtol"], check=False)
+    assert not m.converged
+    # the returned iterate is a mesh: every corner Jacobian of every cell positive
+    assert m.invalid_cells == 0
+    assert np.isfinite(m.residual)
+    # the reported residual is the returned mesh's, to the rounding level the report states:
+    # this mesh is nearly degenerate (det J ~ 1e-6 where J11 J22 ~ 3e-3), so the rounding of
+    # J (eps |phi| / h^2) moves log det by that over det; the stated level includes the factor
+    assert abs(m.residual - recomputed_residual(m)) <= m.report.rounding_level
+    # and the history ends there
+    assert m.history[-1] == m.residual
+
+
+def test_convergence_error_describes_the_mesh_it_carries():
+    with pytest.raises(ConvergenceError) as info:
+        otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], rtol=HARD["rtol"])
+    err = info.value
+    assert err.result is not None
+    assert err.result.invalid_cells == 0
+    assert err.history[-1] == err.result.residual
+    assert abs(err.result.residual - recomputed_residual(err.result)) <= err.result.report.rounding_level
+
+
+@pytest.mark.parametrize("cap", [1, 3, 30])
+def test_max_iterations_caps_every_grid(cap):
+    m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], max_iterations=cap, check=False)
+    # continuation included: no grid takes more Newton steps than allowed
+    assert all(level.newton_iterations <= cap for level in m.levels)
+    assert m.iterations <= cap
+
+
+def test_converged_report_matches_its_mesh():
+    rho = otmesh.densities.ring(10, 200, 0.25)
+    m = otmesh.solve(rho, n=65, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    assert m.converged and m.history[-1] == m.residual
+    # recomputed in numpy from the mesh: agrees to the rounding of log det at max|F| ~ 1e-11
+    assert abs(recomputed_residual(m) - m.residual) < 1e-12
+
+
+def test_rounding_level_accounts_for_a_box_far_from_the_origin():
+    # At x ~ 1e5 the density resolves positions only to eps * 1e5 ~ 2e-11, and the ring's
+    # |grad log rho| ~ 1e2 makes that ~ 1e-9 in log rho: the solve stalls there, and the level the
+    # report states must cover the stall (it said 2.7e-13 before, from the grid alone).
+    rho = otmesh.densities.ring(10, 200, 0.25, centre=(1e5 + 0.5, 0.5))
+    box = ((1e5, 1e5 + 1.0), (0.0, 1.0))
+    m = otmesh.solve(rho, n=65, domain=box, check=False)
+    if not m.converged:
+        assert m.status == "stagnated"
+        assert m.report.rounding_level >= m.residual
+    # asking for a tolerance above the stated level converges
+    m2 = otmesh.solve(rho, n=65, domain=box, rtol=max(1e-10, 2 * m.report.rounding_level))
+    assert m2.converged and m2.invalid_cells == 0
