@@ -142,3 +142,22 @@ def test_bad_input():
         A.alignment(m, np.ones((3, 3, 2, 2)))
     with pytest.raises(ValueError, match="shape"):
         A.cell_areas((np.zeros((3, 3)), np.zeros((3, 4))))
+
+
+def test_cell_equidistribution_error_converges_and_conserves():
+    # per physical cell (quadrature of rho against theta times the computational cell): the
+    # same 3-point Gauss rule as theta, so the errors weighted by the cell measures sum to zero
+    # to rounding; O(h^2) under refinement (observed 1.85 over 129 -> 257), while the nodal error
+    # of a converged solve is only the constant theta_h / theta - 1
+    rho = otmesh.densities.ring(10, 200, 0.25)
+    errs = []
+    for n in (65, 129, 257):
+        m = otmesh.solve(rho, n=n, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        e = A.cell_equidistribution_error(m)
+        assert e.shape == (n - 1, n - 1)
+        assert abs(np.sum(e + 1.0) / (n - 1) ** 2 - 1.0) < 1e-12
+        errs.append(np.max(np.abs(e)))
+    assert np.log2(errs[1] / errs[2]) > 1.7
+    m3 = otmesh.solve(rho, n=9, domain=((-0.5, 0.5),) * 3)
+    e3 = A.cell_equidistribution_error(m3)
+    assert e3.shape == (8, 8, 8) and abs(np.mean(e3)) < 1e-12

@@ -54,6 +54,24 @@ def test_help_and_errors():
     assert r.returncode == 2 and "at least 3" in r.stderr
 
 
+def test_output_paths_are_checked_before_the_solve(tmp_path):
+    # each is one line on stderr, exit code 2, no traceback, and nothing solved (n = 2049 would
+    # take seconds; these return at once)
+    cases = [
+        (["--out", str(tmp_path / "missing" / "m.vtu")], "does not exist"),
+        (["--out", str(tmp_path)], "is a folder"),
+        (["--out", str(tmp_path / "m.unknown")], "unknown mesh file suffix"),
+        (["--plot", str(tmp_path / "missing" / "m.png")], "does not exist"),
+        (["--n", "1000000"], "GiB"),
+    ]
+    for extra, words in cases:
+        args = ["mesh", "--n", "2049", *extra] if "--n" not in extra else ["mesh", *extra]
+        r = run(*args)
+        assert r.returncode == 2, (extra, r.stderr)
+        assert words in r.stderr and "Traceback" not in r.stderr
+        assert r.stderr.count("\n") == 1
+
+
 def test_mixed_bc_sinusoid():
     r = run("mesh", "--density", "sinusoid", "--n", "41", "--bc", "periodic,neumann")
     assert r.returncode == 0, r.stderr

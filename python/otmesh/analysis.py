@@ -10,7 +10,8 @@ the node quantities, a Jacobian array of shape (..., d, d) (for instance the exa
   optimal transport they are J's eigenpairs);
 - :func:`metric_tensor` M = theta^(2/d) J^-T J^-1 (`eqal1` scaled as in `cbjac2`; det M = rho^2 in
   every dimension), :func:`skewness` Q_s, :func:`alignment` Q_a of J against any metric (`eqal3`),
-  :func:`equidistribution_error` rho det J / theta - 1 (`eqal2`);
+  :func:`equidistribution_error` rho det J / theta - 1 (`eqal2`) at the nodes;
+  :func:`cell_equidistribution_error` the same per physical cell, by quadrature;
 - per cell: :func:`cell_areas` (signed areas / volumes), :func:`corner_jacobians` (validity),
   :func:`min_angles`, :func:`aspect_ratios`;
 - :func:`summary`: min / max / mean of each and the worst cells.
@@ -38,6 +39,7 @@ __all__ = [
     "skewness",
     "alignment",
     "equidistribution_error",
+    "cell_equidistribution_error",
     "cell_areas",
     "corner_jacobians",
     "min_angles",
@@ -316,6 +318,57 @@ def equidistribution_error(m) -> np.ndarray:
         raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
     det = _det(jacobian(m))
     return m.density(*m.nodes) * det / m.theta - 1.0
+
+
+def cell_equidistribution_error(m) -> np.ndarray:
+    """(integral of rho over each physical cell) / (theta |computational cell|) - 1, per cell.
+
+    Equidistribution (`eqal2`) integrated over a cell: the physical cell is the image of the
+    multilinear (bilinear / trilinear) map of its corners, and the integral is 3-point Gauss
+    quadrature per axis of rho(X(u)) det(dX/du), the rule :attr:`Mesh.theta` uses, so the errors
+    weighted by the computational cell measures sum to zero. At the nodes of a converged solve
+    :func:`equidistribution_error` is constant (theta_h / theta - 1, the discrete equation
+    holds there exactly); per cell it carries where the mesh is under-resolved. O(h^2) for a
+    smooth density. Shape (nx - 1, ny - 1[, nz - 1]).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.constant(2.0), n=9)
+    >>> float(abs(cell_equidistribution_error(m)).max()) < 1e-12
+    True
+    """
+    if not _is_result(m):
+        raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
+    nodes = [np.asarray(c) for c in m.nodes]
+    d = len(nodes)
+    g = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
+    w = np.array([5.0, 8.0, 5.0]) / 18.0
+    corners = list(np.ndindex(*(2,) * d))
+
+    def corner(c, bits):
+        return c[tuple(slice(b, c.shape[a] - 1 + b) for a, b in enumerate(bits))]
+
+    total = 0.0
+    for q in np.ndindex(*(3,) * d):
+        u = g[list(q)]
+        X = [0.0] * d
+        dX = [[0.0] * d for _ in range(d)]  # dX[i][a] = d X_i / d u_a
+        for bits in corners:
+            # the multilinear weight of this corner at u, and its derivative along each axis
+            f = [u[a] if b else 1.0 - u[a] for a, b in enumerate(bits)]
+            df = [1.0 if b else -1.0 for b in bits]
+            wt = np.prod(f)
+            for i in range(d):
+                ci = corner(nodes[i], bits)
+                X[i] = X[i] + wt * ci
+                for a in range(d):
+                    prod = df[a] * np.prod([f[b] for b in range(d) if b != a])
+                    dX[i][a] = dX[i][a] + prod * ci
+        Jq = np.stack([np.stack(row, axis=-1) for row in dX], axis=-2)
+        total = total + np.prod(w[list(q)]) * m.density(*X) * np.linalg.det(Jq)
+    h = [(hi - lo) / (c - 1) for (lo, hi), c in zip(m.domain, m.shape)]
+    return total / (m.theta * float(np.prod(h))) - 1.0
 
 
 def _nodes(m) -> tuple:

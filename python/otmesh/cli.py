@@ -440,6 +440,8 @@ def main(argv=None) -> int:
         return _mesh(a)
     except (ValueError, TypeError, ImportError) as e:
         parser.exit(2, f"otmesh: error: {e}\n")
+    except OSError as e:  # a file that could not be written after all (disk full, permissions)
+        parser.exit(1, f"otmesh: error: {e.strerror or e}: {e.filename!r}\n")
     except ConvergenceError as e:  # pragma: no cover - check=False above
         print(f"otmesh: {e}", file=sys.stderr)
         return 1

@@ -232,8 +232,17 @@ def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool =
 
 def check_path(path) -> str:
     """Check before any work that ``path`` has a suffix otmesh can write: .npz, or one meshio
-    knows (then meshio must be installed). Returns the suffix; ValueError / ImportError if not."""
-    p = os.fspath(path).lower()
+    knows (then meshio must be installed), in a folder that exists and can be written to.
+    Returns the suffix; ValueError / ImportError if not."""
+    raw = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(raw))
+    if not os.path.isdir(folder):
+        raise ValueError(f"cannot write {raw!r}: the folder {folder!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"cannot write {raw!r}: the folder {folder!r} is not writable")
+    if os.path.isdir(raw):
+        raise ValueError(f"cannot write {raw!r}: it is a folder")
+    p = raw.lower()
     if p.endswith(".npz"):
         return ".npz"
     meshio = _meshio()
