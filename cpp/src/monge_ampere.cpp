@@ -65,16 +65,18 @@ std::size_t solver_memory_estimate(const Grid<D>& grid, const NewtonOptions& opt
     // bytes per unknown of the finest grid, counted from the data structures: two Newton states
     // (nodes, packed J, det, rho, grad rho, F), the split's base derivatives, the linearisation's
     // stencil, its Galerkin hierarchy (3^D slots on a grid 2^-D as large, summed) and multigrid
-    // work vectors, the FGMRES basis (restart + 1 vectors V and restart vectors Z), and a dozen
-    // grid vectors of the Newton step (phi, delta, trial, right side, derivatives of delta).
+    // work vectors, the smoother's rounded copy, the FGMRES basis (restart + 1 vectors V and restart vectors Z), and a
+    // dozen grid vectors of the Newton step (phi, delta, trial, right side, derivatives of delta).
     const double nj = D * (D + 1) / 2.0;
     const double state = 2.0 * (D + nj + 1 + 1 + D + 1);
     const double base = D + nj;
     const double edges = D == 2 ? 9.0 : 19.0;
     const double coarse = pow3(D) / (std::pow(2.0, D) - 1.0) + 3.0;
     const double krylov = 2.0 * opt.krylov.restart + 1.0;
+    // the smoother's bfloat16 copy of every level's operator and its float diagonal (in doubles)
+    const double smooth = (2.0 * edges + 4.0) / 8.0 + (2.0 * pow3(D) + 4.0) / 8.0 / (std::pow(2.0, D) - 1.0);
     const double misc = 12.0 + D + nj;
-    const double per_node = 8.0 * (state + base + edges + coarse + krylov + misc);
+    const double per_node = 8.0 * (state + base + edges + coarse + smooth + krylov + misc);
     return std::size_t(per_node * double(grid.size())) + (std::size_t(64) << 20);
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 #include "otmesh/smoother.hpp"
 
@@ -14,6 +15,8 @@ struct Multigrid<D, T>::Level {
     Stencil<D, T> own;                  ///< storage for coarse operators.
     std::unique_ptr<Transfer<D>> down;  ///< to the next coarser level.
     Vector inv_diag;                    ///< 1 / diagonal, for the smoother.
+    Stencil<D, bfloat16> smooth;        ///< A rounded to bfloat16 for the smoother (float hierarchies)
+    Array<float> centre;                ///< and its diagonal, absorbing the rounding of the others.
     Vector r, bc, xc;                   ///< work space.
 };
 
@@ -62,6 +65,29 @@ void Multigrid<D, T>::compute(const Stencil<D, T>& fine) {
             const std::ptrdiff_t nd = std::ptrdiff_t(d.size());
 #pragma omp parallel for schedule(static) if (nd > 65536)
             for (std::ptrdiff_t k = 0; k < nd; ++k) L.inv_diag[std::size_t(k)] = 1.0 / double(d[std::size_t(k)]);
+            if constexpr (std::is_same_v<T, float>) {
+                if (L.smooth.size() != L.A->size() || L.smooth.pattern() != L.A->pattern())
+                    L.smooth = Stencil<D, bfloat16>(L.A->layout_ptr(), L.A->pattern());
+                // the off-diagonal slots rounded; the diagonal takes their rounding errors, so
+                // the smoother's operator annihilates constants exactly as A does
+                L.centre.resize(d.size());
+                constexpr int kc = Stencil<D, T>::kCentre;
+                const Stencil<D, T>& A = *L.A;
+                Stencil<D, bfloat16>& S = L.smooth;
+                float* centre = L.centre.data();
+#pragma omp parallel for schedule(static) if (nd > 65536)
+                for (std::ptrdiff_t k = 0; k < nd; ++k) {
+                    double lost = 0.0;
+                    for (int s = 0; s < Stencil<D, T>::kSlots; ++s) {
+                        if (s == kc || !A.has_slot(s)) continue;
+                        const T c = A.slot(s)[std::size_t(k)];
+                        const bfloat16 r(c);
+                        S.slot(s)[std::size_t(k)] = r;
+                        lost += double(c) - double(r);
+                    }
+                    centre[k] = float(double(d[std::size_t(k)]) + lost);
+                }
+            }
         }
     }
     // Dense bordered matrix of the coarsest operator.
@@ -112,7 +138,13 @@ void Multigrid<D, T>::cycle_level(std::size_t l, const double* b, double* x) {
         for (std::size_t k = 0; k < n; ++k) x[k] = cs.sol[Eigen::Index(k)];
         return;
     }
-    for (int s = 0; s < opt_.pre_smooth; ++s) gauss_seidel(*L.A, L.inv_diag.data(), b, x, false);
+    auto smooth = [&](bool reverse) {
+        if constexpr (std::is_same_v<T, float>)
+            gauss_seidel(L.smooth, L.centre.data(), L.inv_diag.data(), b, x, reverse);
+        else
+            gauss_seidel(*L.A, L.inv_diag.data(), b, x, reverse);
+    };
+    for (int s = 0; s < opt_.pre_smooth; ++s) smooth(false);
     for (int g = 0; g < opt_.cycle; ++g) {
         L.A->residual(b, x, L.r.data());
         L.down->restrict_to(L.r.data(), L.bc.data());
@@ -120,7 +152,7 @@ void Multigrid<D, T>::cycle_level(std::size_t l, const double* b, double* x) {
         cycle_level(l + 1, L.bc.data(), L.xc.data());
         L.down->prolong_add(L.xc.data(), x);
     }
-    for (int s = 0; s < opt_.post_smooth; ++s) gauss_seidel(*L.A, L.inv_diag.data(), b, x, true);
+    for (int s = 0; s < opt_.post_smooth; ++s) smooth(true);
 }
 
 template <int D, class T>

@@ -10,9 +10,9 @@ namespace otmesh {
 namespace {
 
 /// One line of a sweep (see gauss_seidel): the off-line residual, then the column classes.
-template <int D, StencilPattern P, class T>
-OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, std::size_t L, const double* inv_diag, const double* b, double* x,
-                              double* r, bool reverse) {
+template <int D, StencilPattern P, class T, class C>
+OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, const C* centre, std::size_t L, const double* inv_diag,
+                              const double* b, double* x, double* r, bool reverse) {
     const Layout<D>& lay = A.layout();
     const int ml = lay.line_length();
     const int* jm_end = lay.neighbours(D - 1, 0).data();
@@ -26,7 +26,7 @@ OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, std::size_t L, const doubl
     const double* br = b + base;
     const double* dr = inv_diag + base;
     const T* cm = A.slot(3 * qc).data() + base;
-    const T* c0 = A.slot(3 * qc + 1).data() + base;
+    const C* c0 = centre + base;
     const T* cp = A.slot(3 * qc + 2).data() + base;
 #pragma omp simd
     for (int j = 1; j < ml - 1; ++j) r[j] = br[j] - k.template sum<true>(j, j - 1, j + 1);
@@ -55,10 +55,8 @@ OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, std::size_t L, const doubl
     }
 }
 
-}  // namespace
-
-template <int D, class T>
-void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* b, double* x, bool reverse) {
+template <int D, class T, class C>
+void sweep(const Stencil<D, T>& A, const C* centre, const double* inv_diag, const double* b, double* x, bool reverse) {
     // Lines of one colour class never share a stencil, so they run in parallel. Within a line,
     // the slots on other lines see values this line's updates do not change: their part of the
     // residual, r = b - (off-line part of A) x, is one vectorised pass over the line. The column
@@ -78,10 +76,23 @@ void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* 
                 std::vector<double> rbuf(ml);
 #pragma omp for schedule(static)
                 for (std::ptrdiff_t li = 0; li < nr; ++li)
-                    relax_line<D, pat, T>(A, lines[std::size_t(li)], inv_diag, b, x, rbuf.data(), reverse);
+                    relax_line<D, pat, T, C>(A, centre, lines[std::size_t(li)], inv_diag, b, x, rbuf.data(), reverse);
             }
         }
     });
+}
+
+}  // namespace
+
+template <int D, class T>
+void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* b, double* x, bool reverse) {
+    sweep(A, A.slot(Stencil<D, T>::kCentre).data(), inv_diag, b, x, reverse);
+}
+
+template <int D>
+void gauss_seidel(const Stencil<D, bfloat16>& A, const float* centre, const double* inv_diag, const double* b,
+                  double* x, bool reverse) {
+    sweep(A, centre, inv_diag, b, x, reverse);
 }
 
 #define OTMESH_GS(D, T) \
@@ -91,5 +102,7 @@ OTMESH_GS(2, float)
 OTMESH_GS(3, double)
 OTMESH_GS(3, float)
 #undef OTMESH_GS
+template void gauss_seidel<2>(const Stencil<2, bfloat16>&, const float*, const double*, const double*, double*, bool);
+template void gauss_seidel<3>(const Stencil<3, bfloat16>&, const float*, const double*, const double*, double*, bool);
 
 }  // namespace otmesh

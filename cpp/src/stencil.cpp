@@ -89,7 +89,9 @@ void Stencil<D, T>::residual(const double* b, const double* x, double* r) const 
 
 template class Stencil<2, double>;
 template class Stencil<2, float>;
+template class Stencil<2, bfloat16>;
 template class Stencil<3, double>;
 template class Stencil<3, float>;
+template class Stencil<3, bfloat16>;
 
 }  // namespace otmesh

@@ -14,4 +14,11 @@ namespace otmesh {
 template <int D, class T>
 void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* b, double* x, bool reverse);
 
+/// The same sweep with coefficients in bfloat16 and the diagonal given apart (`centre`, in
+/// float): the multigrid preconditioner's smoother (multigrid.hpp), where `centre` absorbs the
+/// rounding of the other coefficients so that every row sums as the exact operator's does.
+template <int D>
+void gauss_seidel(const Stencil<D, bfloat16>& A, const float* centre, const double* inv_diag, const double* b,
+                  double* x, bool reverse);
+
 }  // namespace otmesh

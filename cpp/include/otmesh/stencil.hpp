@@ -13,12 +13,14 @@
 /// Galerkin coarse operators fill every slot (`Full`). Slots outside the pattern hold no storage.
 ///
 /// Coefficients are stored as T: double, or float for a multigrid preconditioner (half the
-/// memory traffic of a smoothing sweep); products accumulate in double either way.
+/// memory traffic of a smoothing sweep), or bfloat16 for that preconditioner's smoother;
+/// products accumulate in double either way.
 
 #include <array>
 #include <memory>
 #include <vector>
 
+#include "otmesh/bfloat16.hpp"
 #include "otmesh/grid.hpp"
 #include "otmesh/layout.hpp"
 
