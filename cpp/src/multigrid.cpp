@@ -75,17 +75,18 @@ void Multigrid<D, T>::compute(const Stencil<D, T>& fine) {
                 const Stencil<D, T>& A = *L.A;
                 Stencil<D, bfloat16>& S = L.smooth;
                 float* centre = L.centre.data();
+                const T* dk = d.data();
 #pragma omp parallel for schedule(static) if (nd > 65536)
-                for (std::ptrdiff_t k = 0; k < nd; ++k) {
-                    double lost = 0.0;
-                    for (int s = 0; s < Stencil<D, T>::kSlots; ++s) {
-                        if (s == kc || !A.has_slot(s)) continue;
-                        const T c = A.slot(s)[std::size_t(k)];
-                        const bfloat16 r(c);
-                        S.slot(s)[std::size_t(k)] = r;
-                        lost += double(c) - double(r);
+                for (std::ptrdiff_t k = 0; k < nd; ++k) centre[k] = float(dk[k]);
+                for (int s = 0; s < Stencil<D, T>::kSlots; ++s) {  // slot by slot: streams
+                    if (s == kc || !A.has_slot(s)) continue;
+                    const T* c = A.slot(s).data();
+                    bfloat16* r = S.slot(s).data();
+#pragma omp parallel for schedule(static) if (nd > 65536)
+                    for (std::ptrdiff_t k = 0; k < nd; ++k) {
+                        r[k] = bfloat16(float(c[k]));
+                        centre[k] += float(c[k]) - float(r[k]);  // c - r is exact in float
                     }
-                    centre[k] = float(double(d[std::size_t(k)]) + lost);
                 }
             }
         }
