@@ -113,3 +113,20 @@ def test_callback_sees_finest_steps():
     assert seen[-1][1] == pytest.approx(m.residual, rel=1e-6)
     with pytest.raises(TypeError):
         otmesh.solve(rho, n=9, callback=3)
+
+
+def test_sampled_bad_values_are_counted_once_and_located():
+    a = np.ones((5, 5))
+    a[2, 3] = np.nan
+    a[1, 1] = -np.inf
+    a[4, 0] = -2.0
+    with pytest.raises(ValueError) as info:
+        otmesh.densities.sampled(a, ((0.0, 1.0), (0.0, 1.0)))
+    msg = str(info.value)
+    # -inf is infinite, not also negative; the first bad sample in "ij" order is (0.25, 0.25)
+    assert "3 of 25 values are not (1 NaN, 1 infinite, 1 negative)" in msg
+    assert "first at (x, y) = (0.25, 0.25) with value -inf" in msg
+    # samples spanning 1e-300 .. 1e300 are valid (finite, positive) and accepted
+    x = np.linspace(0.0, 1.0, 9)[:, None] * np.ones((1, 9))
+    rho = otmesh.densities.sampled(np.exp(np.log(1e-300) * (1 - x) + np.log(1e300) * x), ((0, 1), (0, 1)))
+    assert np.isclose(float(rho(0.5, 0.5)), 1.0, rtol=1e-9)

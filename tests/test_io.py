@@ -67,3 +67,20 @@ def test_cli_out_picks_format_from_suffix(tmp_path):
     assert back.points.shape == (400, 3) and back.cells[0].type == "triangle"
     r = run("--density", "ring", "--n", "20", "--out", str(tmp_path / "ring.foo"))
     assert r.returncode == 2 and "unknown mesh file suffix" in r.stderr and "converged" not in r.stdout
+
+
+def test_load_npz_names_what_is_wrong(tmp_path):
+    text = tmp_path / "notes.npz"
+    text.write_text("this is not an archive\n")
+    with pytest.raises(ValueError, match="is not an .npz file"):
+        io.load_npz(text)
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, theta=np.arange(3.0), x=np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="field 'theta' should hold a single float"):
+        io.load_npz(bad)
+    bad_bc = tmp_path / "bad_bc.npz"
+    np.savez(bad_bc, bc=np.array([1.0, 2.0]))
+    with pytest.raises(ValueError, match="field 'bc' should hold text"):
+        io.load_npz(bad_bc)
+    with pytest.raises(FileNotFoundError):
+        io.load_npz(tmp_path / "missing.npz")

@@ -1,9 +1,13 @@
 #include "otmesh/density.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
+
+#include "otmesh/vector.hpp"
 
 namespace otmesh {
 namespace {
@@ -145,6 +149,34 @@ ProductDensity::ProductDensity(std::vector<DensityPtr> factors) : factors_(std::
                                         std::to_string(dim_) + " and " + std::to_string(f->dim()) + ")");
         dim_ = f->dim();
     }
+}
+
+ScaledDensity::ScaledDensity(DensityPtr inner, double scale)
+    : owner_(std::move(inner)), inner_(owner_.get()), scale_(scale) {
+    if (!inner_) throw std::invalid_argument("ScaledDensity: no density");
+    if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument("ScaledDensity: scale must be > 0");
+}
+
+ScaledDensity::ScaledDensity(const Density& inner, double scale) : inner_(&inner), scale_(scale) {
+    if (!(scale > 0.0) || !std::isfinite(scale)) throw std::invalid_argument("ScaledDensity: scale must be > 0");
+}
+
+void ScaledDensity::evaluate(std::size_t n, int d, const double* x, double* rho, double* grad) const {
+    if (scale_ == 1.0) return inner_->evaluate(n, d, x, rho, grad);
+    const std::size_t nd = n * std::size_t(d);
+    Vector xs(nd);
+    for (std::size_t q = 0; q < nd; ++q) xs[q] = scale_ * x[q];
+    inner_->evaluate(n, d, xs.data(), rho, grad);
+    if (grad)
+        for (std::size_t q = 0; q < nd; ++q) grad[q] *= scale_;
+}
+
+double box_scale(const double* widths, int d) {
+    double w = 0.0;
+    for (int a = 0; a < d; ++a) w = std::max(w, widths[a]);
+    if (!(w > 0.0) || !std::isfinite(w)) return 1.0;
+    const int e = std::ilogb(w);  // w = m 2^e, 1 <= m < 2
+    return std::abs(e) <= 2 ? 1.0 : std::ldexp(1.0, e);
 }
 
 void ProductDensity::evaluate(std::size_t n, int d, const double* x, double* rho, double* grad) const {

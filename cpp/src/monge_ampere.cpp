@@ -330,9 +330,12 @@ private:
 
 }  // namespace
 
+namespace {
+
+/// The solve on a box of width about 1 (see solve_monge_ampere).
 template <int D>
-MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
-                                        const NewtonCallback& cb) {
+MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                  const NewtonCallback& cb) {
     if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 || opt.continuation_newton < 1 ||
         !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) || !(opt.forcing_max < 1.0))
         throw std::invalid_argument("Newton options out of range");
@@ -511,6 +514,32 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
                 << "): ask for rtol above it";
     }
     res.message = msg.str();
+    return res;
+}
+
+}  // namespace
+
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                        const NewtonCallback& cb) {
+    // The equation is invariant under scaling the box by s (x -> x / s, phi -> phi / s^2, rho
+    // evaluated at s x): solve on a box of width about 1, scaled by a power of two so that every
+    // coordinate stays exact, whatever the user's units (h^2 would under- or overflow at widths
+    // of 1e-160 or 1e300).
+    double widths[D];
+    for (int a = 0; a < D; ++a) widths[a] = grid.axis(a).hi - grid.axis(a).lo;
+    const double s = box_scale(widths, D);
+    if (s == 1.0) return solve_on_box(grid, rho, opt, cb);
+    std::array<Axis, D> axes;
+    for (int a = 0; a < D; ++a) {
+        const Axis& ax = grid.axis(a);
+        axes[std::size_t(a)] = Axis(ax.n, ax.lo / s, ax.hi / s, ax.bc);
+    }
+    const ScaledDensity scaled(rho, s);
+    MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb);
+    res.grid = grid;
+    const double s2 = s * s;
+    for (double& v : res.phi) v *= s2;
     return res;
 }
 

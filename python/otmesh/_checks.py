@@ -57,7 +57,25 @@ def domain_box(domain) -> tuple[tuple[float, float], ...]:
             raise ValueError(f"domain {axis}-interval must be finite, got ({lo}, {hi})")
         if not hi > lo:
             raise ValueError(f"domain {axis}-interval has zero or negative width: ({lo}, {hi})")
+        width = hi - lo
+        # The map's potential phi is of order width^2 and the cell measures of order width^d:
+        # both must be ordinary doubles (the solver itself works on a box rescaled to width ~1).
+        if not MIN_WIDTH <= width <= MAX_WIDTH:
+            raise ValueError(
+                f"domain {axis}-interval ({lo:g}, {hi:g}) has width {width:.3g}: otmesh takes widths in "
+                f"[{MIN_WIDTH:g}, {MAX_WIDTH:g}] (phi ~ width^2 and cell volumes ~ width^3 must stay within "
+                "double precision's range); rescale your coordinates"
+            )
+        # nodes must be distinct, with room to spare, in floating point
+        if width < 1e-8 * max(abs(lo), abs(hi)):
+            raise ValueError(
+                f"domain {axis}-interval ({lo!r}, {hi!r}) is too narrow for its distance from the origin: "
+                "its nodes would differ only in the last digits of a double; shift the coordinates"
+            )
     return box
+
+
+MIN_WIDTH, MAX_WIDTH = 1e-100, 1e100
 
 
 def node_counts(n, dim: int = 2) -> tuple[int, ...]:
@@ -135,9 +153,9 @@ def report_bad_density(rho: np.ndarray, coords, what: str = "density"):
         kinds = []
         for label, mask in (
             ("NaN", np.isnan(rho)),
-            ("infinite", np.isinf(rho)),
+            ("infinite", np.isinf(rho)),  # of either sign (not also counted as negative)
             ("zero", rho == 0),
-            ("negative", rho < 0),
+            ("negative", np.isfinite(rho) & (rho < 0)),
         ):
             c = int(np.count_nonzero(mask))
             if c:
@@ -147,5 +165,5 @@ def report_bad_density(rho: np.ndarray, coords, what: str = "density"):
         raise ValueError(
             f"{what} must be finite and > 0 wherever the solver evaluates it: "
             f"{int(bad.sum())} of {rho.size} values are not ({', '.join(kinds)}); "
-            f"first at ({names}) = ({where}) with value {rho.flat[k]!r}"
+            f"first at ({names}) = ({where}) with value {float(rho.flat[k])!r}"
         )

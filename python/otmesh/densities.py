@@ -402,7 +402,8 @@ class CallableDensity(Density):
     """A density from a Python callable ``f(x, y)`` or ``f(x, y, z)`` evaluated on whole 1-D arrays.
 
     The gradient comes from ``gradient(x, y[, z]) -> (rho_x, rho_y[, rho_z])`` if given, else from
-    central differences (step 6e-6 (1 + |x|)), in the same single call of ``f`` on a stacked
+    central differences (step 6e-6 (L + |x|), L the extent of the points asked for at once, so
+    a whole grid's extent, or 1 for a single point), in the same single call of ``f`` on a stacked
     array. The dimension is ``dim`` if given, else the number of arguments ``f`` takes.
     """
 
@@ -464,7 +465,11 @@ class CallableDensity(Density):
                 raise ValueError("gradient callable returned non-finite values")
             return rho, np.ascontiguousarray(np.stack(grads, axis=-1))
         n = coords[0].size
-        hs = [6e-6 * (1.0 + np.abs(c)) for c in coords]
+        # the step scales with the extent of the batch (the solver evaluates a whole grid at
+        # once), so that the differences do not depend on the units of the coordinates
+        extent = max(float(np.ptp(c)) for c in coords) if n > 1 else 0.0
+        unit = extent if extent > 0.0 else 1.0
+        hs = [6e-6 * (unit + np.abs(c)) for c in coords]
         # one call on 2d + 1 blocks: the points, then each shifted by +h and by -h along one axis
         stacked = []
         for c, (coord, h) in enumerate(zip(coords, hs)):

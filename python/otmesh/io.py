@@ -46,19 +46,50 @@ def save_npz(result, path) -> str:
 
 
 def load_npz(path) -> dict:
-    """Read a file written by :func:`save_npz` into a dict of arrays and scalars."""
-    with np.load(os.fspath(path), allow_pickle=False) as f:
-        out = {k: f[k] for k in f.files}
+    """Read a file written by :func:`save_npz` into a dict of arrays and scalars.
+
+    Raises
+    ------
+    FileNotFoundError
+        No such file.
+    ValueError
+        The file is not an .npz archive (numpy's zip of arrays), or one of the fields save_npz
+        writes does not have its type (a scalar where it expects one, text for ``bc`` / ``status``).
+    """
+    p = os.fspath(path)
+    with open(p, "rb") as fh:
+        magic = fh.read(4)
+    if magic[:2] != b"PK":  # every .npz is a zip archive
+        raise ValueError(f"{p!r} is not an .npz file (a zip archive of arrays as save_npz writes)")
+    try:
+        with np.load(p, allow_pickle=False) as f:
+            out = {k: f[k] for k in f.files}
+    except ValueError as e:
+        raise ValueError(f"{p!r}: cannot read its arrays without unpickling objects ({e})") from None
+    except Exception as e:  # a damaged archive: zipfile.BadZipFile, EOFError, OSError
+        raise ValueError(f"{p!r} is not a readable .npz archive ({type(e).__name__}: {e})") from None
+
+    def convert(key, kind):
+        try:
+            return kind(out[key])
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"{p!r}: field {key!r} should hold a single {kind.__name__}, got an array of shape "
+                f"{np.shape(out[key])} and dtype {np.asarray(out[key]).dtype}"
+            ) from None
+
     for k in ("theta", "theta_h", "residual", "min_cell_area"):
         if k in out:
-            out[k] = float(out[k])
-    for k in ("iterations",):
-        if k in out:
-            out[k] = int(out[k])
+            out[k] = convert(k, float)
+    if "iterations" in out:
+        out["iterations"] = convert("iterations", int)
     if "converged" in out:
-        out["converged"] = bool(out["converged"])
+        out["converged"] = convert("converged", bool)
+    for k in ("bc", "status"):
+        if k in out and np.asarray(out[k]).dtype.kind not in "US":
+            raise ValueError(f"{p!r}: field {k!r} should hold text, got dtype {np.asarray(out[k]).dtype}")
     if "bc" in out:
-        out["bc"] = tuple(str(b) for b in out["bc"])
+        out["bc"] = tuple(str(b) for b in np.atleast_1d(out["bc"]))
     if "status" in out:
         out["status"] = str(out["status"])
     return out

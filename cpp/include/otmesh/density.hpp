@@ -72,6 +72,28 @@ private:
     int half_width_;  ///< periodic images each side that can reach above 1e-17.
 };
 
+/// rho evaluated at scale * x: the density of a box shrunk by `scale` (the solver works on boxes
+/// of width about 1 whatever the user's, so that h^2 neither underflows nor overflows; a power of
+/// two as scale keeps every coordinate exact). The gradient is scale times rho's.
+class ScaledDensity final : public Density {
+public:
+    /// Owning `inner`.
+    ScaledDensity(DensityPtr inner, double scale);
+    /// Referring to `inner`, which must outlive this object.
+    ScaledDensity(const Density& inner, double scale);
+    int dim() const override { return inner_->dim(); }
+    void evaluate(std::size_t n, int d, const double* x, double* rho, double* grad) const override;
+    double scale() const { return scale_; }
+
+private:
+    DensityPtr owner_;
+    const Density* inner_;
+    double scale_;
+};
+
+/// The power of two nearest the largest of `widths` (1 for widths near 1).
+double box_scale(const double* widths, int d);
+
 /// rho = rho_1 rho_2 ... rho_k (e.g. two orthogonal shocks, section 3.2.2, or a separable density
 /// made of one-dimensional profiles along the axes).
 class ProductDensity final : public Density {
