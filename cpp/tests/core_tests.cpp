@@ -1,0 +1,192 @@
+// C++ tests of the core, run by ctest (and under AddressSanitizer and UndefinedBehaviorSanitizer
+// by cpp/tests/run-sanitizers.sh): the Galerkin product against an explicitly formed R A P, the
+// V-cycle's convergence factor, Newton solves of a few densities, and results that do not
+// depend on the number of threads. Each check states its number's reason.
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+#include "otmesh/density.hpp"
+#include "otmesh/monge_ampere.hpp"
+#include "otmesh/multigrid.hpp"
+#include "otmesh/stencil.hpp"
+#include "otmesh/transfer.hpp"
+
+using namespace otmesh;
+
+namespace {
+
+int failures = 0;
+
+void check(bool ok, const std::string& what) {
+    std::printf("%s  %s\n", ok ? "ok  " : "FAIL", what.c_str());
+    if (!ok) ++failures;
+}
+
+using Dense = std::vector<std::vector<double>>;  // rows
+
+/// The matrix of a linear map on R^n -> R^m from its action on unit vectors.
+Dense dense(std::size_t m, std::size_t n, const std::function<void(const double*, double*)>& f) {
+    Dense M(m, std::vector<double>(n, 0.0));
+    std::vector<double> e(n, 0.0), y(m);
+    for (std::size_t j = 0; j < n; ++j) {
+        e[j] = 1.0;
+        std::fill(y.begin(), y.end(), 0.0);
+        f(e.data(), y.data());
+        for (std::size_t i = 0; i < m; ++i) M[i][j] = y[i];
+        e[j] = 0.0;
+    }
+    return M;
+}
+
+Dense product(const Dense& A, const Dense& B) {
+    const std::size_t m = A.size(), k = B.size(), n = B[0].size();
+    Dense C(m, std::vector<double>(n, 0.0));
+    for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t l = 0; l < k; ++l)
+            for (std::size_t j = 0; j < n; ++j) C[i][j] += A[i][l] * B[l][j];
+    return C;
+}
+
+double max_diff(const Dense& A, const Dense& B) {
+    double d = 0.0;
+    for (std::size_t i = 0; i < A.size(); ++i)
+        for (std::size_t j = 0; j < A[i].size(); ++j) d = std::max(d, std::abs(A[i][j] - B[i][j]));
+    return d;
+}
+
+/// A box [0, 1 + 0.3 a] per axis a, or with spacing h on every axis when h > 0.
+template <int D>
+Grid<D> make_grid(const std::array<int, D>& n, const std::array<Boundary, D>& bc, double h = 0.0) {
+    std::array<Axis, D> axes;
+    for (int a = 0; a < D; ++a) {
+        const int m = n[std::size_t(a)];
+        const double width = h > 0.0 ? h * (m - 1) : 1.0 + 0.3 * a;
+        axes[std::size_t(a)] = Axis(m, 0.0, width, bc[std::size_t(a)]);
+    }
+    return Grid<D>(axes);
+}
+
+template <int D>
+void galerkin_against_dense(const Grid<D>& g, const std::string& name) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Stencil<D, double> A(g, StencilPattern::Full);
+    for (int s = 0; s < Stencil<D, double>::kSlots; ++s)
+        for (auto& c : A.slot(s)) c = u(rng);
+    A.fold();
+    Transfer<D> T(A.layout_ptr());
+    Stencil<D, double> C;
+    T.galerkin(A, C);
+    const std::size_t nf = A.size(), nc = T.coarse()->size();
+    const Dense Ad = dense(nf, nf, [&](const double* x, double* y) { A.apply(x, y); });
+    const Dense Pd = dense(nf, nc, [&](const double* x, double* y) { T.prolong_add(x, y); });
+    const Dense Rd = dense(nc, nf, [&](const double* x, double* y) { T.restrict_to(x, y); });
+    const Dense Cd = dense(nc, nc, [&](const double* x, double* y) { C.apply(x, y); });
+    Dense Pt(nc, std::vector<double>(nf));
+    for (std::size_t i = 0; i < nf; ++i)
+        for (std::size_t j = 0; j < nc; ++j) Pt[j][i] = Pd[i][j];
+    // R is P^T exactly (the same weights); R A P and the slab-wise passes sum the same products
+    // in other orders: rounding of O(27^2) terms of size 1, far below 1e-12
+    check(max_diff(Rd, Pt) == 0.0, name + ": restriction is the transpose of prolongation");
+    const double d = max_diff(Cd, product(product(Rd, Ad), Pd));
+    check(d < 1e-12, name + ": Galerkin stencil equals R A P (max difference " + std::to_string(d) + ")");
+}
+
+/// The Neumann Laplacian (folded at the ends: it annihilates constants), as multigrid expects.
+template <int D>
+Stencil<D, double> laplacian(const Grid<D>& g) {
+    Stencil<D, double> A(g, StencilPattern::Edges);
+    const int kc = Stencil<D, double>::kCentre;
+    for (int s = 0; s < Stencil<D, double>::kSlots; ++s) {
+        if (!A.has_slot(s)) continue;
+        int nonzero = 0, axis = 0;
+        for (int a = 0; a < D; ++a)
+            if (slot_offset(D, s, a) != 0) ++nonzero, axis = a;
+        const double h = g.axis(axis).h();
+        for (auto& c : A.slot(s)) c = (s == kc) ? 0.0 : (nonzero == 1 ? -1.0 / (h * h) : 0.0);
+    }
+    for (int s = 0; s < Stencil<D, double>::kSlots; ++s) {
+        if (s == kc || !A.has_slot(s)) continue;
+        for (std::size_t k = 0; k < A.size(); ++k) A.slot(kc)[k] -= A.slot(s)[k];
+    }
+    A.fold();
+    return A;
+}
+
+template <int D>
+void vcycle_factor(const Grid<D>& g, const std::string& name) {
+    const Stencil<D, double> A = laplacian(g);
+    const std::size_t n = A.size();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Vector xt(n), b(n), x(n, 0.0), r(n);
+    for (auto& v : xt) v = u(rng);
+    A.apply(xt.data(), b.data());  // consistent right side
+    Multigrid<D, double> mg(A, MultigridOptions{});
+    auto norm = [&] {
+        A.residual(b.data(), x.data(), r.data());
+        double s = 0.0;
+        for (double v : r) s += v * v;
+        return std::sqrt(s);
+    };
+    double r5 = 0.0;
+    for (int c = 1; c <= 10; ++c) {
+        mg.cycle(b.data(), x.data());
+        if (c == 5) r5 = norm();
+    }
+    const double factor = std::pow(norm() / r5, 1.0 / 5.0);
+    // V(2,2) with symmetric Gauss-Seidel on the isotropic Laplacian (equal spacing on every
+    // axis): about 0.1 per cycle in 2-D and 0.15 in 3-D, independent of h (measured 0.08-0.16); 0.2
+    // leaves room and still fails a broken cycle, which stalls near 1
+    check(factor < 0.2, name + ": V(2,2) convergence factor " + std::to_string(factor));
+}
+
+template <int D>
+MongeAmpereResult<D> newton(const Grid<D>& g, const Density& rho, const std::string& name) {
+    const MongeAmpereResult<D> res = solve_monge_ampere(g, rho);
+    // the solver's contract: converged to rtol 1e-10 with every cell valid
+    check(res.converged() && res.residual <= 1e-10 && res.min_corner_jacobian > 0.0, name + ": " + res.message);
+    return res;
+}
+
+}  // namespace
+
+int main() {
+    galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");
+    galerkin_against_dense<3>(make_grid<3>({7, 6, 9}, {Boundary::Periodic, Boundary::Neumann, Boundary::Neumann}),
+                              "3-D galerkin");
+    vcycle_factor<2>(make_grid<2>({65, 49}, {Boundary::Neumann, Boundary::Neumann}, 1.0 / 64), "2-D Laplacian 65 x 49");
+    vcycle_factor<2>(make_grid<2>({129, 128}, {Boundary::Neumann, Boundary::Periodic}, 1.0 / 128),
+                     "2-D Laplacian 129 x 128 periodic in y");
+    vcycle_factor<3>(make_grid<3>({33, 25, 29}, {Boundary::Neumann, Boundary::Neumann, Boundary::Neumann}, 1.0 / 32),
+                     "3-D Laplacian 33 x 25 x 29");
+
+    const Grid<2> g2 = make_grid<2>({65, 65}, {Boundary::Neumann, Boundary::Neumann});
+    const RingDensity ring2(10.0, 200.0, 0.25, {0.5, 0.65});
+    const auto a = newton(g2, ring2, "2-D ring 65^2");
+    newton(g2, FrontDensity(5.0, 20.0, {0.6, 0.8}, 0.7, false), "2-D front 65^2");
+    newton(make_grid<3>({17, 19, 21}, {Boundary::Neumann, Boundary::Periodic, Boundary::Neumann}),
+           RingDensity(10.0, 50.0, 0.3, {0.5, 0.6, 0.8}), "3-D ring 17 x 19 x 21");
+#if defined(_OPENMP)
+    // blocked reductions and colour-ordered sweeps: the same bits on any number of threads
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto one = solve_monge_ampere(g2, ring2);
+    omp_set_num_threads(threads);
+    bool same = one.phi.size() == a.phi.size();
+    for (std::size_t k = 0; same && k < a.phi.size(); ++k) same = one.phi[k] == a.phi[k];
+    check(same, "2-D ring: phi bit-identical on 1 and " + std::to_string(threads) + " threads");
+#endif
+    std::printf("%d failure(s)\n", failures);
+    return failures == 0 ? 0 : 1;
+}
