@@ -6,14 +6,17 @@ import pytest
 import otmesh
 from otmesh.errors import ConvergenceError
 
-# A strong, off-centre bump on an odd-sized box: plain Newton fails on every grid and
-# continuation does not reach full strength within the default Newton budget. (Before the fix
-# the solve reported residual = inf and an invalid mesh, and dropped its full-strength iterate.)
+# A strong, off-centre bump on an odd-sized box (the reproducer of issue 10): plain Newton fails
+# on every grid and continuation in the strength needs about 140 Newton steps on the finest grid.
+# Before, the solve reported residual = inf and an invalid mesh, and dropped the iterate that had
+# reached 1e-12 at full strength. With a budget of 40 steps a grid, continuation cannot finish:
+# the failure path.
 HARD = dict(
     rho=otmesh.densities.ring(343.4, 10.97, 0.0, centre=(1.41, 0.5308)),
     n=64,
     domain=((0.0, 1.846), (0.0, 1.846)),
     rtol=1e-12,
+    max_iterations=40,
 )
 
 
@@ -26,7 +29,7 @@ def recomputed_residual(m) -> float:
 
 
 def test_unconverged_result_is_a_valid_mesh_with_its_own_residual():
-    m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], rtol=HARD["rtol"], check=False)
+    m = otmesh.solve(**HARD, check=False)
     assert not m.converged
     # the returned iterate is a mesh: every corner Jacobian of every cell positive
     assert m.invalid_cells == 0
@@ -41,7 +44,7 @@ def test_unconverged_result_is_a_valid_mesh_with_its_own_residual():
 
 def test_convergence_error_describes_the_mesh_it_carries():
     with pytest.raises(ConvergenceError) as info:
-        otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], rtol=HARD["rtol"])
+        otmesh.solve(**HARD)
     err = info.value
     assert err.result is not None
     assert err.result.invalid_cells == 0
@@ -52,9 +55,23 @@ def test_convergence_error_describes_the_mesh_it_carries():
 @pytest.mark.parametrize("cap", [1, 3, 30])
 def test_max_iterations_caps_every_grid(cap):
     m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], max_iterations=cap, check=False)
+    assert not m.converged
     # continuation included: no grid takes more Newton steps than allowed
     assert all(level.newton_iterations <= cap for level in m.levels)
     assert m.iterations <= cap
+
+
+def test_the_reproducer_reaches_full_strength():
+    args = {k: v for k, v in HARD.items() if k != "max_iterations"}
+    # rtol 1e-12 is below this mesh's rounding level (det J ~ 1e-6 somewhere): continuation
+    # reaches t = 1 and stops there as stagnated, at a residual the report's level covers
+    m = otmesh.solve(**args, check=False)
+    assert m.status == "stagnated" and m.invalid_cells == 0
+    assert m.residual <= m.report.rounding_level
+    # at the default rtol it converges, within the default budget of 200 steps a grid
+    args["rtol"] = 1e-10
+    m = otmesh.solve(**args)
+    assert m.converged and m.residual <= 1e-10 and m.iterations <= 200
 
 
 def test_converged_report_matches_its_mesh():

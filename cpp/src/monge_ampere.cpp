@@ -88,6 +88,10 @@ using Clock = std::chrono::steady_clock;
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
 
+/// A continuation step at full strength whose Newton steps ran out below this max |F| is
+/// converging (the path's own steps stop at 1e-4) and is let finish.
+constexpr double kOnTheWay = 1e-3;
+
 /// A coarse grid of nested iteration that started from the next coarser one's solution is
 /// solved until max |F| is this fraction of the residual the finer grid will start from. That
 /// residual is the difference of the two grids' truncation errors, O(h^2): predicted as this
@@ -290,6 +294,10 @@ public:
         return trial_;
     }
 
+    /// The largest alpha for which the map of the current state's phi + alpha delta keeps
+    /// I + H positive definite (see MADiscretization::max_admissible_step).
+    double admissible_step(const Vector& delta) const { return disc_.max_admissible_step(st_, delta.data()); }
+
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
     void set_base(const Vector& phi) { disc_.set_base(phi); }
 
@@ -385,11 +393,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
             // strength is kept: it is returned if continuation does not reach t = 1.
-            Vector cphi = filled(g.size(), 0.0), save;
-            double cs = 0.0, t = 0.0, dt = 0.25, save_s;
+            Vector cphi = filled(g.size(), 0.0), save, prev;
+            double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
             solver.set_base({});
             int steps = 0;
-            bool reached = false;
+            bool reached = false, predict = true;
             typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
                 const int left = opt.max_iterations - rep.newton_iterations;
@@ -397,22 +405,47 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 const double tn = std::min(1.0, t + dt);
                 save = cphi;
                 save_s = cs;
+                // secant predictor along the path (phi(t), s(t)) through the last two accepted
+                // points; Newton corrects it (and falls back to the last point if it fails)
+                const bool predicted = predict && prev_t >= 0.0;
+                if (predicted) {
+                    // shortened where the extrapolated map would fold (the state at hand is the
+                    // last point's)
+                    for (std::size_t k = 0; k < cphi.size(); ++k) prev[k] = cphi[k] - prev[k];
+                    const double r = (tn - t) / (t - prev_t) * std::min(1.0, 0.9 * solver.admissible_step(prev));
+                    for (std::size_t k = 0; k < cphi.size(); ++k) cphi[k] += r * prev[k];
+                    cs += r * (cs - prev_s);
+                }
                 const double ctol = tn < 1.0 ? std::max(tol, 1e-4) : tol;
-                const int cmax = std::min(left, tn < 1.0 ? opt.continuation_newton : opt.max_iterations);
-                auto co = solver.newton(cphi, cs, tn, ctol, cmax, nullptr);
+                auto co = solver.newton(cphi, cs, tn, ctol, std::min(left, opt.continuation_newton), nullptr);
                 rep.newton_iterations += co.iterations;
+                if (tn == 1.0 && co.status == SolveStatus::MaxIterations && co.residual < kOnTheWay) {
+                    // the last step is converging, only not yet to rtol: let it finish
+                    const int more = opt.max_iterations - rep.newton_iterations;
+                    if (more > 0) {
+                        co = solver.newton(cphi, cs, tn, ctol, more, nullptr);
+                        rep.newton_iterations += co.iterations;
+                    }
+                }
                 // at full strength, a stall at the rounding level is the end of the path too
                 const bool done =
                     co.status == SolveStatus::Converged || (tn == 1.0 && co.status == SolveStatus::Stagnated);
                 if (done) {
+                    prev = save;
+                    prev_s = save_s;
+                    prev_t = t;
                     t = tn;
                     ++steps;
                     if (co.iterations <= 4) dt = std::min(1.0, 2.0 * dt);
                     last = co;
+                    predict = true;
                 } else {
                     cphi = save;
                     cs = save_s;
-                    dt *= 0.5;
+                    if (predicted)
+                        predict = false;  // the same step once more from the last point
+                    else
+                        dt *= 0.5;
                 }
                 reached = done && tn == 1.0;
             }
