@@ -52,6 +52,20 @@ def test_pma_refuses_a_tangling_step_and_keeps_its_state():
     pma.step(RING, dt=1e-3)  # a small step is fine
 
 
+def test_pma_reset_jumps_to_the_equidistributed_mesh_of_a_moved_monitor():
+    # the way out when the monitor outruns the mesh: reset solves the current density by Newton
+    pma = PMA(33, SQUARE)
+    for _ in range(3):
+        pma.step(RING, dt=0.01)
+    moved = otmesh.densities.ring(10, 200, 0.25, centre=(0.2, -0.1))
+    pma.reset(moved)
+    m = otmesh.solve(moved, n=33, domain=SQUARE)
+    # the same nodes as the solver's mesh, to rounding (phi is copied; its nodes recomputed)
+    assert max(np.abs(pma.x - m.x).max(), np.abs(pma.y - m.y).max()) < 1e-13
+    assert pma.steps == 3
+    pma.step(moved, dt=1e-3)  # and stepping goes on from there
+
+
 def test_pma_bad_density():
     pma = PMA(17, UNIT)
     pma.step(lambda x, y: 1 + x, 0.01)

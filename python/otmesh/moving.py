@@ -33,6 +33,9 @@ from .errors import MovingMeshError
 from .mesh import Mesh
 from .solver import make_grid
 
+# below this min det(I + H phi) a refused step is not a matter of a smaller dt
+_NEARLY_DEGENERATE = 1e-6
+
 __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 
 
@@ -223,11 +226,30 @@ class PMA:
         v = self._rho(rho)
         info = self._core.step(v, h)
         if not info.accepted:
-            raise MovingMeshError(f"PMA step {self.steps + 1}: {info.message}", self.steps + 1, h, self)
+            msg = f"PMA step {self.steps + 1}: {info.message}"
+            worst = float(self._core.min_det())
+            if worst < _NEARLY_DEGENERATE:
+                # smaller steps cannot help a mesh this close to folding
+                msg += (
+                    f"; the mesh is nearly degenerate (min det(I + H phi) = {worst:.2e}): the monitor moves "
+                    "faster than the mesh can follow. pma.reset(rho) restarts from the equidistributed "
+                    "mesh of the current density"
+                )
+            raise MovingMeshError(msg, self.steps + 1, h, self)
         self.steps += 1
         self.t += h
         self._nodes = None
         return PMAStep(self.steps, h, info.min_det, info.min_corner, info.max_rhs)
+
+    def reset(self, rho, **solve_options) -> None:
+        """Move the mesh to the equidistributing mesh of ``rho`` (a Density or a callable
+        rho(x, y[, z]); not node values), solved by Newton's method with :func:`otmesh.solve`
+        (``solve_options`` are passed on): the way out when the monitor has moved faster than
+        the mesh could follow. Time and step count are kept."""
+        from .solver import solve
+
+        m = solve(rho, n=self.shape, domain=self.domain, bc=self.bc, **solve_options)
+        self.set_phi(m.phi)
 
     def as_result(self, rho=None) -> Mesh:
         """The current mesh as a :class:`~otmesh.Mesh`, so that :mod:`otmesh.analysis`,
