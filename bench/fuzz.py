@@ -7,6 +7,7 @@ report that disagrees with its mesh. Prints the counts, the worst residuals and 
 
     python bench/fuzz.py --cases 1000 --seed 0          # outside CI's budget (tens of minutes)
     python bench/fuzz.py --cases 50 --max-n 65          # a quick look
+    python bench/fuzz.py --cases 100 --dim3 0.3         # a third of the cases in 3-D
 """
 
 from __future__ import annotations
@@ -76,9 +77,35 @@ def random_case(rng: np.random.Generator, max_n: int):
     return f"{kind} amp={amp:.3g} n={n} bc={bc} box={w:.3g}x{h:.3g}", rho, n, domain, bc
 
 
+def random_case_3d(rng: np.random.Generator, max_n: int):
+    """(description, density, n, domain, bc) of one random 3-D case (n up to max_n // 2)."""
+    sides = 10 ** rng.uniform(-1, 1, size=3)
+    lo = rng.uniform(-2, 2, size=3)
+    domain = tuple((float(a), float(a + s)) for a, s in zip(lo, sides))
+    n = tuple(int(v) for v in rng.integers(9, max(10, max_n // 2) + 1, size=3))
+    size = float(min(sides))
+    centre = tuple(float(a + rng.uniform(0.2, 0.8) * s) for a, s in zip(lo, sides))
+    kind = str(rng.choice(["ring", "bump", "front"]))
+    amp = 10 ** rng.uniform(0, 2.7)
+    if kind == "ring":
+        a = rng.uniform(0.1, 0.4) * size
+        width = size * 10 ** rng.uniform(-2, -0.5)
+        rho = otmesh.densities.ring(amp, 1.0 / (2 * a * width), a, centre=centre)
+    elif kind == "bump":
+        width = size * 10 ** rng.uniform(-1.5, -0.3)
+        rho = otmesh.densities.ring(amp, 1.0 / width**2, 0.0, centre=centre)
+    else:
+        v = rng.standard_normal(3)
+        normal = tuple(float(c) for c in v / np.linalg.norm(v))
+        offset = float(np.dot(normal, centre))
+        rho = otmesh.densities.front(amp, 1.0 / (size * 10 ** rng.uniform(-2, -0.5)), normal, offset)
+    box = "x".join(f"{s:.3g}" for s in sides)
+    return f"3-D {kind} amp={amp:.3g} n={n} box={box}", rho, n, domain, ("neumann",) * 3
+
+
 def check_mesh(m, rtol, converged_expected) -> str | None:
     """A defect of the returned mesh or its report, or None."""
-    if not np.all(np.isfinite(m.x)) or not np.all(np.isfinite(m.y)) or not math.isfinite(m.theta_h):
+    if not all(np.all(np.isfinite(c)) for c in m.nodes) or not math.isfinite(m.theta_h):
         return "NaN in the mesh"
     if m.invalid_cells != 0:
         return f"{m.invalid_cells} invalid cells"
@@ -97,12 +124,14 @@ def main(argv=None):
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-n", type=int, default=257)
     p.add_argument("--rtol", type=float, default=1e-10)
+    p.add_argument("--dim3", type=float, default=0.0, help="fraction of 3-D cases (n up to max-n / 2)")
     a = p.parse_args(argv)
     rng = np.random.default_rng(a.seed)
     counts = {"converged": 0, "ConvergenceError": 0, "defect": 0, "crash": 0}
     rows, defects = [], []
     for i in range(a.cases):
-        desc, rho, n, domain, bc = random_case(rng, a.max_n)
+        three = rng.uniform() < a.dim3
+        desc, rho, n, domain, bc = (random_case_3d if three else random_case)(rng, a.max_n)
         t0 = time.perf_counter()
         try:
             m = otmesh.solve(rho, n=n, domain=domain, bc=bc, rtol=a.rtol)
@@ -123,7 +152,10 @@ def main(argv=None):
         residual = m.residual if m is not None else float("nan")
         rows.append((seconds, residual, steps, status, i, desc))
     total = a.cases
-    print(f"# otmesh {otmesh.__version__}: {total} random 2-D cases, seed {a.seed}, n 17..{a.max_n}, rtol {a.rtol}")
+    print(
+        f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "
+        f"n 17..{a.max_n} (3-D 9..{max(10, a.max_n // 2)}), rtol {a.rtol}"
+    )
     for k, v in counts.items():
         print(f"{k:>18s} {v:6d}  ({100.0 * v / total:.1f}%)")
     conv = [r for r in rows if r[3] == "converged"]
