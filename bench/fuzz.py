@@ -22,6 +22,26 @@ import otmesh
 from otmesh.errors import ConvergenceError
 
 
+def localised(rng: np.random.Generator, kind: str, amp: float, size: float, centre: tuple):
+    """A ring, bump or front of height amp in any dimension (len(centre)), its width drawn from a
+    tenth of the box (size) down to a fraction of a uniform cell."""
+    if kind == "ring":
+        a = rng.uniform(0.1, 0.4) * size
+        width = size * 10 ** rng.uniform(-2, -0.5)
+        return otmesh.densities.ring(amp, 1.0 / (2 * a * width), a, centre=centre)
+    if kind == "bump":
+        width = size * 10 ** rng.uniform(-1.5, -0.3)
+        return otmesh.densities.ring(amp, 1.0 / width**2, 0.0, centre=centre)
+    if len(centre) == 2:
+        angle = rng.uniform(0, np.pi)
+        normal: tuple = (math.cos(angle), math.sin(angle))
+    else:
+        v = rng.standard_normal(len(centre))
+        normal = tuple(float(c) for c in v / np.linalg.norm(v))
+    offset = float(np.dot(normal, centre))
+    return otmesh.densities.front(amp, 1.0 / (size * 10 ** rng.uniform(-2, -0.5)), normal, offset)
+
+
 def random_case(rng: np.random.Generator, max_n: int):
     """(description, density, n, domain, bc) of one random 2-D case."""
     w, h = 10 ** rng.uniform(-1, 1, size=2)
@@ -35,19 +55,8 @@ def random_case(rng: np.random.Generator, max_n: int):
     if kind in ("ring", "bump", "front", "product"):
         bc = ("neumann", "neumann")  # these densities are not periodic: a periodic box would cut them
     amp = 10 ** rng.uniform(0, 2.7)  # heights 1 .. 500
-    if kind == "ring":
-        # widths from a tenth of the box down to a couple of uniform cells
-        a = rng.uniform(0.1, 0.4) * size
-        width = size * 10 ** rng.uniform(-2, -0.5)
-        rho = otmesh.densities.ring(amp, 1.0 / (2 * a * width), a, centre=centre)
-    elif kind == "bump":
-        width = size * 10 ** rng.uniform(-1.5, -0.3)
-        rho = otmesh.densities.ring(amp, 1.0 / width**2, 0.0, centre=centre)
-    elif kind == "front":
-        angle = rng.uniform(0, np.pi)
-        normal = (math.cos(angle), math.sin(angle))
-        offset = normal[0] * centre[0] + normal[1] * centre[1]
-        rho = otmesh.densities.front(amp, 1.0 / (size * 10 ** rng.uniform(-2, -0.5)), normal, offset)
+    if kind in ("ring", "bump", "front"):
+        rho = localised(rng, kind, amp, size, centre)
     elif kind == "shock":
         p, q = (int(v) for v in rng.integers(-2, 3, size=2))
         if p == 0 and q == 0:
@@ -87,18 +96,7 @@ def random_case_3d(rng: np.random.Generator, max_n: int):
     centre = tuple(float(a + rng.uniform(0.2, 0.8) * s) for a, s in zip(lo, sides))
     kind = str(rng.choice(["ring", "bump", "front"]))
     amp = 10 ** rng.uniform(0, 2.7)
-    if kind == "ring":
-        a = rng.uniform(0.1, 0.4) * size
-        width = size * 10 ** rng.uniform(-2, -0.5)
-        rho = otmesh.densities.ring(amp, 1.0 / (2 * a * width), a, centre=centre)
-    elif kind == "bump":
-        width = size * 10 ** rng.uniform(-1.5, -0.3)
-        rho = otmesh.densities.ring(amp, 1.0 / width**2, 0.0, centre=centre)
-    else:
-        v = rng.standard_normal(3)
-        normal = tuple(float(c) for c in v / np.linalg.norm(v))
-        offset = float(np.dot(normal, centre))
-        rho = otmesh.densities.front(amp, 1.0 / (size * 10 ** rng.uniform(-2, -0.5)), normal, offset)
+    rho = localised(rng, kind, amp, size, centre)
     box = "x".join(f"{s:.3g}" for s in sides)
     return f"3-D {kind} amp={amp:.3g} n={n} box={box}", rho, n, domain, ("neumann",) * 3
 

@@ -68,6 +68,19 @@ void bind_geometry_dim(py::module_& m) {
         },
         py::arg("grid"), py::arg("nodes"), py::arg("density"),
         "Integral of rho over the physical domain (Gauss quadrature on each mesh cell).");
+    m.def(
+        "integrate_density_cells",
+        [](const Grid<D>& g, const std::vector<CArray>& nodes, std::shared_ptr<Density> rho) {
+            const auto X = otmesh_bind::coordinate_arrays(g, nodes);
+            CArray out(otmesh_bind::cell_shape(g));
+            {
+                py::gil_scoped_release release;
+                integrate_density_cells<D>(g, X, *rho, out.mutable_data());
+            }
+            return out;
+        },
+        py::arg("grid"), py::arg("nodes"), py::arg("density"),
+        "Integral of rho over each physical cell (the quadrature of integrate_density), shape (n_a - 1, ...).");
 }
 
 }  // namespace

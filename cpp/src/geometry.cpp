@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "otmesh/reduce.hpp"
 #include "stencil_kernel.hpp"
 
 namespace otmesh {
@@ -287,7 +288,7 @@ void map_geometry(const Layout<D>& lay, const double* phi, const std::array<doub
 }
 
 template <int D>
-double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho) {
+void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out) {
     require_dimension(rho, D);
     const double gq[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
     const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
@@ -303,7 +304,6 @@ double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X
     }
     const std::size_t cells = g.cells();
     const std::size_t batch = std::max<std::size_t>(1, (std::size_t(1) << 21) / NG);
-    double total = 0.0;
     Vector pts, w, r;
     for (std::size_t c0 = 0; c0 < cells; c0 += batch) {
         const std::size_t c1 = std::min(cells, c0 + batch);
@@ -352,18 +352,34 @@ double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X
         }
         r.resize(w.size());
         rho.evaluate(w.size(), D, pts.data(), r.data(), nullptr);
-        for (std::size_t q = 0; q < r.size(); ++q) total += w[q] * r[q];
+        for (std::size_t cc = c0; cc < c1; ++cc) {
+            double sum = 0.0;
+            for (int gi = 0; gi < NG; ++gi) {
+                const std::size_t p = (cc - c0) * NG + std::size_t(gi);
+                sum += w[p] * r[p];
+            }
+            out[cc] = sum;
+        }
     }
-    return total;
 }
 
-#define OTMESH_GEOMETRY(D)                                                                                  \
-    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                   \
-    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                    \
-    template CellCheck check_cells<D>(const Layout<D>&, const double*);                                     \
-    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);  \
-    template void map_geometry<D>(const Layout<D>&, const double*, const std::array<double*, D>&, double*); \
-    template double integrate_density<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&);
+template <int D>
+double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho) {
+    Vector cells(g.cells());
+    integrate_density_cells<D>(g, X, rho, cells.data());
+    const double* c = cells.data();
+    return blocked_sum(cells.size(), [&](std::size_t k) { return c[k]; });
+}
+
+#define OTMESH_GEOMETRY(D)                                                                                        \
+    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                         \
+    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                          \
+    template CellCheck check_cells<D>(const Layout<D>&, const double*);                                           \
+    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);        \
+    template void map_geometry<D>(const Layout<D>&, const double*, const std::array<double*, D>&, double*);       \
+    template double integrate_density<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&);    \
+    template void integrate_density_cells<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&, \
+                                             double*);
 OTMESH_GEOMETRY(2)
 OTMESH_GEOMETRY(3)
 #undef OTMESH_GEOMETRY

@@ -340,6 +340,53 @@ private:
 
 namespace {
 
+/// An estimate of the smallest max |F| double precision resolves on grid g at the state st
+/// (pmax = max |psi| of the stored unknown), and the density's share from the last Newton state
+/// ns (which has the gradient).
+template <int D>
+double rounding_level(const Grid<D>& g, const MAState<D>& st, const MAState<D>& ns, double pmax) {
+    constexpr double eps = 2.2e-16;
+    // eps |psi| / h^2 from the stored unknown, eps |grad phi| / h (|grad phi| ~ 1) from the
+    // nested differences of the fixed part
+    double inv_h2 = 0.0, inv_h = 0.0;
+    for (int a = 0; a < D; ++a) {
+        const double h = g.axis(a).h();
+        inv_h2 += 1.0 / (h * h);
+        inv_h += 1.0 / h;
+    }
+    // a rounding error dJ in J moves log det J by tr(J^-1 dJ): up to |dJ| tr(J^-1) (J is
+    // positive definite), large where the mesh is nearly degenerate
+    double amp = 1.0;
+    if (st.admissible) {
+        const std::ptrdiff_t n = std::ptrdiff_t(st.det.size());
+        const double* jac = st.jac.data();
+        const double* det = st.det.data();
+#pragma omp parallel for schedule(static) reduction(max : amp) if (n > 65536)
+        for (std::ptrdiff_t k = 0; k < n; ++k) {
+            double adj[sym_size(D)];
+            sym_adjugate<D>(jac + std::size_t(k) * std::size_t(sym_size(D)), adj);
+            double tr = 0.0;
+            for (int a = 0; a < D; ++a) tr += adj[sym_index(D, a, a)];
+            amp = std::max(amp, tr / det[k]);
+        }
+    }
+    double rounding = 8.0 * eps * (pmax * inv_h2 + inv_h) * amp;
+    // the density itself resolves positions only to eps |x|: log rho is known to
+    // eps |x| |grad log rho| (what limits a box far from the origin)
+    if (ns.admissible && ns.grad.size() == ns.x.size() && ns.rho.size() * D == ns.x.size()) {
+        const std::ptrdiff_t n = std::ptrdiff_t(ns.rho.size());
+        double dens = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : dens) if (n > 65536)
+        for (std::ptrdiff_t k = 0; k < n; ++k)
+            for (int a = 0; a < D; ++a) {
+                const std::size_t q = std::size_t(k) * D + std::size_t(a);
+                dens = std::max(dens, std::abs(ns.x[q]) * std::abs(ns.grad[q] / ns.rho[std::size_t(k)]));
+            }
+        rounding += 4.0 * eps * dens;
+    }
+    return rounding;
+}
+
 /// The solve on a box of width about 1 (see solve_monge_ampere).
 template <int D>
 MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
@@ -466,46 +513,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         rep.converged = o.status == SolveStatus::Converged;
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         res.krylov_iterations += rep.krylov_iterations;
-        // the final state, evaluated with the split phi = base + psi (before they are summed)
-        const MAState<D>& final_state = solver.final_state(phi, s);
+        // the returned mesh's state and rounding level (finest grid only): evaluated with the
+        // split phi = base + psi, before they are summed
         double rounding = 0.0;
-        {
-            // eps |psi| / h^2 from the stored unknown, eps |grad phi| / h from the nested
-            // differences of the fixed part
-            double pmax = 0.0, gmax = 1.0, inv_h2 = 0.0, inv_h = 0.0;
-            pmax = max_abs(phi);
-            for (int a = 0; a < D; ++a) {
-                const double h = g.axis(a).h();
-                inv_h2 += 1.0 / (h * h);
-                inv_h += 1.0 / h;
-            }
-            // a rounding error dJ in J moves log det J by tr(J^-1 dJ): up to |dJ| tr(J^-1) (J is
-            // positive definite), large where the mesh is nearly degenerate
-            double amp = 1.0;
-            if (final_state.admissible) {
-                const std::size_t nn = final_state.det.size();
-                const double* jac = final_state.jac.data();
-                for (std::size_t k = 0; k < nn; ++k) {
-                    double adj[sym_size(D)];
-                    sym_adjugate<D>(jac + k * std::size_t(sym_size(D)), adj);
-                    double tr = 0.0;
-                    for (int a = 0; a < D; ++a) tr += adj[sym_index(D, a, a)];
-                    amp = std::max(amp, tr / final_state.det[k]);
-                }
-            }
-            rounding = 8.0 * 2.2e-16 * (pmax * inv_h2 + gmax * inv_h) * amp;
-            // the density itself resolves positions only to eps |x|: log rho is known to
-            // eps |x| |grad log rho| (what limits a box far from the origin)
-            const MAState<D>& ns = solver.state();
-            if (ns.admissible && ns.grad.size() == ns.x.size() && ns.rho.size() * D == ns.x.size()) {
-                double dens = 0.0;
-                for (std::size_t k = 0; k < ns.rho.size(); ++k)
-                    for (int a = 0; a < D; ++a) {
-                        const std::size_t q = k * D + std::size_t(a);
-                        dens = std::max(dens, std::abs(ns.x[q]) * std::abs(ns.grad[q] / ns.rho[k]));
-                    }
-                rounding += 4.0 * 2.2e-16 * dens;
-            }
+        const MAState<D>* final_state = nullptr;
+        if (finest) {
+            final_state = &solver.final_state(phi, s);
+            rounding = rounding_level(g, *final_state, solver.state(), max_abs(phi));
         }
         if (!base.empty()) parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + base[k]; });
         if (!rep.converged && !finest) {
@@ -520,7 +534,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         if (finest) {
             res.status = o.status;
             res.iterations = rep.newton_iterations;
-            const MAState<D>& st = final_state;
+            const MAState<D>& st = *final_state;
             res.min_det = st.min_det;
             res.min_corner_jacobian = st.min_corner;
             if (st.admissible) {

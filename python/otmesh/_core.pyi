@@ -49,6 +49,7 @@ __all__: list[str] = [
     "cached_memory",
     "cell_geometry",
     "integrate_density",
+    "integrate_density_cells",
     "make_grid",
     "map_geometry",
     "nested_grids",
@@ -654,6 +655,26 @@ def integrate_density(
 ) -> float:
     """
     Integral of rho over the physical domain (Gauss quadrature on each mesh cell).
+    """
+
+@typing.overload
+def integrate_density_cells(
+    grid: Grid2,
+    nodes: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]],
+    density: Density,
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Integral of rho over each physical cell (the quadrature of integrate_density), shape (n_a - 1, ...).
+    """
+
+@typing.overload
+def integrate_density_cells(
+    grid: Grid3,
+    nodes: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64]],
+    density: Density,
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Integral of rho over each physical cell (the quadrature of integrate_density), shape (n_a - 1, ...).
     """
 
 def cached_memory() -> int:

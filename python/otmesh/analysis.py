@@ -338,37 +338,15 @@ def cell_equidistribution_error(m) -> np.ndarray:
     >>> float(abs(cell_equidistribution_error(m)).max()) < 1e-12
     True
     """
+    from . import _core
+
     if not _is_result(m):
         raise TypeError(f"expected an otmesh Mesh or MeshResult, got {type(m).__name__}")
-    nodes = [np.asarray(c) for c in m.nodes]
-    d = len(nodes)
-    g = np.array([0.5 - 0.5 * np.sqrt(0.6), 0.5, 0.5 + 0.5 * np.sqrt(0.6)])
-    w = np.array([5.0, 8.0, 5.0]) / 18.0
-    corners = list(np.ndindex(*(2,) * d))
-
-    def corner(c, bits):
-        return c[tuple(slice(b, c.shape[a] - 1 + b) for a, b in enumerate(bits))]
-
-    total = 0.0
-    for q in np.ndindex(*(3,) * d):
-        u = g[list(q)]
-        X = [0.0] * d
-        dX = [[0.0] * d for _ in range(d)]  # dX[i][a] = d X_i / d u_a
-        for bits in corners:
-            # the multilinear weight of this corner at u, and its derivative along each axis
-            f = [u[a] if b else 1.0 - u[a] for a, b in enumerate(bits)]
-            df = [1.0 if b else -1.0 for b in bits]
-            wt = np.prod(f)
-            for i in range(d):
-                ci = corner(nodes[i], bits)
-                X[i] = X[i] + wt * ci
-                for a in range(d):
-                    prod = df[a] * np.prod([f[b] for b in range(d) if b != a])
-                    dX[i][a] = dX[i][a] + prod * ci
-        Jq = np.stack([np.stack(row, axis=-1) for row in dX], axis=-2)
-        total = total + np.prod(w[list(q)]) * m.density(*X) * np.linalg.det(Jq)
+    integrals = _core.integrate_density_cells(
+        m._grid, [np.ascontiguousarray(c) for c in m.nodes], m.density.core_for(m.dim)
+    )
     h = [(hi - lo) / (c - 1) for (lo, hi), c in zip(m.domain, m.shape)]
-    return total / (m.theta * float(np.prod(h))) - 1.0
+    return integrals / (m.theta * float(np.prod(h))) - 1.0
 
 
 def _nodes(m) -> tuple:

@@ -61,4 +61,9 @@ void map_geometry(const Layout<D>& lay, const double* phi, const std::array<doub
 template <int D>
 double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho);
 
+/// The same quadrature cell by cell: out[c] is the integral of rho over cell c (g.cells()
+/// values, the cells in row-major order of their first node).
+template <int D>
+void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out);
+
 }  // namespace otmesh
