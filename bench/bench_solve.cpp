@@ -58,6 +58,13 @@ static void run(const std::vector<std::pair<std::string, std::vector<double>>>& 
                                 L.newton_iterations, L.krylov_iterations, L.continuation_steps, L.residual, L.seconds,
                                 L.skipped ? " skipped" : "");
                 }
+            if (verbose) {
+                std::printf("    repeats (s):");
+                for (double t : times) std::printf(" %.3f", t);
+                std::printf("\n    finest-grid history:");
+                for (double h : r.history) std::printf(" %.2e", h);
+                std::printf("\n");
+            }
             std::fflush(stdout);
         }
     }
@@ -93,6 +100,10 @@ int main(int argc, char** argv) {
             opt.coarsest_cells = std::atoi(argv[++a]);
         else if (arg("--ratio"))
             opt.nested_ratio = std::atof(argv[++a]);
+        else if (arg("--reuse"))
+            opt.reuse_preconditioner = std::atof(argv[++a]);
+        else if (arg("--forcing"))
+            opt.forcing_max = std::atof(argv[++a]);
         else if (arg("--coarse-rtol"))
             opt.coarse_rtol = std::atof(argv[++a]);
         else if (std::strcmp(argv[a], "--no-nested") == 0)
@@ -103,7 +114,8 @@ int main(int argc, char** argv) {
             std::printf(
                 "usage: otmesh-bench [--dim 2|3] [--density ring|blowup|both] [--n 65,129] [--repeat R]\n"
                 "                    [--rtol T] [--pre K] [--post K] [--cycle 1|2] [--restart M]\n"
-                "                    [--coarsest C] [--ratio R] [--coarse-rtol T] [--no-nested] [--verbose]\n");
+                "                    [--coarsest C] [--ratio R] [--coarse-rtol T] [--reuse R] [--forcing E]\n"
+                "                    [--no-nested] [--verbose]\n");
             return 0;
         } else {
             std::fprintf(stderr, "otmesh-bench: unknown argument %s (try --help)\n", argv[a]);

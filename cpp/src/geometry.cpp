@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "otmesh/reduce.hpp"
 #include "stencil_kernel.hpp"
@@ -30,8 +31,13 @@ constexpr int line_step(int a) {
 
 }  // namespace
 
-template <int D>
-void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, double* hess) {
+namespace {
+
+/// The differencing pass of grid_derivatives and line_derivatives: per line L, the gradient
+/// (when wanted) and Hessian of node j go to out.grad(L, j) and out.hess(L, j), then
+/// out.done(L) runs.
+template <int D, class Out>
+void derivatives_by_line(const Layout<D>& lay, const double* f, bool want_grad, Out& out) {
     constexpr int NJ = sym_size(D);
     constexpr int NQ = Layout<D>::kLineOffsets;
     constexpr int qc = (NQ - 1) / 2;  // the line itself
@@ -51,10 +57,11 @@ void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, doubl
     for (std::ptrdiff_t L = 0; L < nl; ++L) {
         const double* ln[NQ];
         for (int q = 0; q < NQ; ++q) ln[q] = f + lay.line_neighbour(std::size_t(L), q) * std::size_t(ml);
+        double* gline = want_grad ? out.grad(std::size_t(L)) : nullptr;
+        double* hline = out.hess(std::size_t(L));
         auto node = [&](int j, int jm, int jp) {
-            const std::size_t k = std::size_t(L) * std::size_t(ml) + std::size_t(j);
-            double* gk = grad ? grad + k * D : nullptr;
-            double* hk = hess + k * NJ;
+            double* gk = gline ? gline + std::size_t(j) * D : nullptr;
+            double* hk = hline ? hline + std::size_t(j) * NJ : nullptr;
             const double f0 = ln[qc][j];
             // value at offset +-1 along axis a
             auto along = [&](int a, int s) -> double {
@@ -71,6 +78,7 @@ void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, doubl
             for (int a = 0; a < D; ++a) {
                 const double fp = along(a, 1), fm = along(a, -1);
                 if (gk) gk[a] = (fp - fm) * i2h[a];
+                if (!hk) continue;
                 hk[sym_index(D, a, a)] = ((fp - f0) - (f0 - fm)) * ih2[a];
                 for (int b = a + 1; b < D; ++b)
                     hk[sym_index(D, a, b)] =
@@ -81,7 +89,68 @@ void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, doubl
         for (int j = 1; j < ml - 1; ++j) node(j, j - 1, j + 1);
         node(0, jm_end[0], jp_end[0]);
         node(ml - 1, jm_end[ml - 1], jp_end[ml - 1]);
+        out.done(std::size_t(L));
     }
+}
+
+/// Output to arrays of the grid's size, with an optional hook per line.
+template <int D>
+struct GridOut {
+    double* g;
+    double* h;
+    std::size_t ml;
+    const LineHook* hook;
+    double* grad(std::size_t L) const { return g ? g + L * ml * D : nullptr; }
+    double* hess(std::size_t L) const { return h ? h + L * ml * sym_size(D) : nullptr; }
+    void done(std::size_t L) const {
+        if (hook && *hook) (*hook)(L, L* ml, (L + 1) * ml);
+    }
+};
+
+/// Output to a scratch line of the calling thread, handed to the caller's function.
+template <int D>
+struct LineOut {
+    std::size_t ml;
+    bool want_grad;
+    const LineDerivatives* use;
+    static std::vector<double>& scratch() {
+        thread_local std::vector<double> buf;
+        return buf;
+    }
+    double* grad(std::size_t) const {
+        auto& b = scratch();
+        b.resize(ml * (D + sym_size(D)));
+        return b.data();
+    }
+    double* hess(std::size_t) const {
+        auto& b = scratch();
+        b.resize(ml * (D + sym_size(D)));
+        return b.data() + ml * D;
+    }
+    void done(std::size_t L) const {
+        const auto& b = scratch();
+        (*use)(L, L* ml, (L + 1) * ml, want_grad ? b.data() : nullptr, b.data() + ml * D);
+    }
+};
+
+}  // namespace
+
+template <int D>
+void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, double* hess) {
+    GridOut<D> out{grad, hess, std::size_t(lay.line_length()), nullptr};
+    derivatives_by_line(lay, f, grad != nullptr, out);
+}
+
+template <int D>
+void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, double* hess, const LineHook& done) {
+    GridOut<D> out{grad, hess, std::size_t(lay.line_length()), &done};
+    derivatives_by_line(lay, f, grad != nullptr, out);
+}
+
+template <int D>
+void line_derivatives(const Layout<D>& lay, const double* f, bool gradient, const LineDerivatives& use) {
+    LineOut<D> out{std::size_t(lay.line_length()), gradient, &use};
+    derivatives_by_line(lay, f, gradient, out);
 }
 
 template <int D>
@@ -94,7 +163,7 @@ void map_on_unknowns(const Layout<D>& lay, const double* phi, double* points, do
     for (std::ptrdiff_t k = 0; k < n; ++k) {
         for (int a = 0; a < D; ++a) {
             points[std::size_t(k) * D + std::size_t(a)] += xi[std::size_t(k) * D + std::size_t(a)];
-            jac[std::size_t(k) * NJ + std::size_t(sym_index(D, a, a))] += 1.0;
+            if (jac) jac[std::size_t(k) * NJ + std::size_t(sym_index(D, a, a))] += 1.0;
         }
     }
 }
@@ -263,8 +332,8 @@ template <int D>
 void map_geometry(const Layout<D>& lay, const double* phi, const std::array<double*, D>& X, double* jac) {
     constexpr int NJ = sym_size(D);
     const std::size_t n = lay.size();
-    Vector pts(n * D), J(n * NJ);
-    map_on_unknowns(lay, phi, pts.data(), J.data());
+    Vector pts(n * D), J(jac ? n * NJ : 0);
+    map_on_unknowns(lay, phi, pts.data(), jac ? J.data() : nullptr);
     lay.points_to_full(pts.data(), X);
     if (!jac) return;
     // the full (D x D) Jacobian of every node: unknown nodes' entries, periodic copies repeated
@@ -373,6 +442,8 @@ double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X
 
 #define OTMESH_GEOMETRY(D)                                                                                        \
     template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                         \
+    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*, const LineHook&);        \
+    template void line_derivatives<D>(const Layout<D>&, const double*, bool, const LineDerivatives&);             \
     template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                          \
     template CellCheck check_cells<D>(const Layout<D>&, const double*);                                           \
     template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);        \

@@ -51,26 +51,37 @@ void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>&
     st.x.resize(n * D);
     st.jac.resize(n * NJ);
     st.det.resize(n);
-    grid_derivatives(lay, phi, st.x.data(), st.jac.data());
     const bool split = !base_grad_.empty();
+    // xi + base gradient and I + base Hessian added, det and definiteness taken, line by line
+    // while grid_derivatives has the line in cache
+    line_min_det_.resize(lay.lines());
+    line_not_pd_.resize(lay.lines());
+    grid_derivatives(lay, phi, st.x.data(), st.jac.data(), [&](std::size_t L, std::size_t k0, std::size_t k1) {
+        double md = std::numeric_limits<double>::infinity();
+        int bad = 0;
+        for (std::size_t k = k0; k < k1; ++k) {
+            double* xk = st.x.data() + k * D;
+            double* jk = st.jac.data() + k * NJ;
+            for (int a = 0; a < D; ++a) {
+                if (split) xk[a] += base_grad_[k * D + std::size_t(a)];
+                xk[a] += xi_[k * D + std::size_t(a)];
+            }
+            if (split)
+                for (int c = 0; c < NJ; ++c) jk[c] += base_hess_[k * NJ + std::size_t(c)];
+            for (int a = 0; a < D; ++a) jk[sym_index(D, a, a)] += 1.0;
+            const double det = sym_det<D>(jk);
+            st.det[k] = det;
+            md = std::min(md, det);
+            bad += sym_positive_definite<D>(jk) ? 0 : 1;
+        }
+        line_min_det_[L] = md;
+        line_not_pd_[L] = bad;
+    });
     double min_det = std::numeric_limits<double>::infinity();
     int not_pd = 0;
-#pragma omp parallel for schedule(static) reduction(min : min_det) reduction(+ : not_pd) if (n > kPointwiseParallel)
-    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(n); ++kk) {
-        const std::size_t k = std::size_t(kk);
-        double* xk = st.x.data() + k * D;
-        double* jk = st.jac.data() + k * NJ;
-        for (int a = 0; a < D; ++a) {
-            if (split) xk[a] += base_grad_[k * D + std::size_t(a)];
-            xk[a] += xi_[k * D + std::size_t(a)];
-        }
-        for (int c = 0; c < NJ; ++c)
-            if (split) jk[c] += base_hess_[k * NJ + std::size_t(c)];
-        for (int a = 0; a < D; ++a) jk[sym_index(D, a, a)] += 1.0;
-        const double det = sym_det<D>(jk);
-        st.det[k] = det;
-        min_det = std::min(min_det, det);
-        not_pd += sym_positive_definite<D>(jk) ? 0 : 1;
+    for (std::size_t L = 0; L < line_min_det_.size(); ++L) {
+        min_det = std::min(min_det, line_min_det_[L]);
+        not_pd += line_not_pd_[L];
     }
     st.min_det = min_det;
     st.positive = not_pd == 0 && std::isfinite(min_det);
@@ -98,9 +109,21 @@ template <int D>
 void MADiscretization<D>::residual(double t, double s, MAState<D>& st) const {
     const std::size_t n = layout_->size();
     st.F.resize(n);
+    const double* rho = st.rho.data();
+    const double* det = st.det.data();
+    double* F = st.F.data();
+    if (t == 1.0) {
+        // one logarithm where rho det is a normal double (log(rho det) differs from the sum of
+        // the logarithms by rounding), the sum where the product would overflow or underflow
 #pragma omp parallel for schedule(static) if (n > kPointwiseParallel)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k)
-        st.F[std::size_t(k)] = t * std::log(st.rho[std::size_t(k)]) + std::log(st.det[std::size_t(k)]) - s;
+        for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
+            const double p = rho[k] * det[k];
+            F[k] = (std::isnormal(p) ? std::log(p) : std::log(rho[k]) + std::log(det[k])) - s;
+        }
+        return;
+    }
+#pragma omp parallel for schedule(static) if (n > kPointwiseParallel)
+    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) F[k] = t * std::log(rho[k]) + std::log(det[k]) - s;
 }
 
 template <int D>
@@ -256,42 +279,52 @@ void MADiscretization<D>::set_base(const Vector& phi_ref) {
     grid_derivatives(*layout_, phi_ref.data(), base_grad_.data(), base_hess_.data());
 }
 
+/// max_admissible_step is exact below this step; callers use min(1, 0.9 alpha).
+constexpr double kExactBelow = 1.25;
+
 template <int D>
 double MADiscretization<D>::max_admissible_step(const MAState<D>& st, const double* delta) const {
-    const std::size_t n = layout_->size();
-    Vector& dh = scratch_hess_;
-    dh.resize(n * NJ);
-    grid_derivatives(*layout_, delta, nullptr, dh.data());
+    // the second differences of delta line by line, consumed at once (no array of them)
+    line_amax_.resize(layout_->lines());
+    line_derivatives(*layout_, delta, false,
+                     [&](std::size_t L, std::size_t k0, std::size_t k1, const double*, const double* hline) {
+                         double amax = std::numeric_limits<double>::infinity();
+                         for (std::size_t k = k0; k < k1; ++k) {
+                             const double* J = st.jac.data() + k * NJ;
+                             const double* H = hline + (k - k0) * NJ;
+                             // J + c dH positive definite (with J) means the first crossing is beyond c: only
+                             // steps below kExactBelow are asked for exactly, so such a node sets no bound
+                             double Jc[NJ];
+                             for (int q = 0; q < NJ; ++q) Jc[q] = J[q] + kExactBelow * H[q];
+                             if (sym_positive_definite<D>(Jc)) continue;
+                             // Samuelson's bound: every eigenvalue of the (similar to symmetric) J^-1 dH lies
+                             // within sqrt(D - 1) standard deviations of their mean. Only nodes whose bound could
+                             // set a smaller step than the best so far need the exact root.
+                             double adj[NJ];
+                             sym_adjugate<D>(J, adj);
+                             const double e1 = sym_dot<D>(adj, H) / st.det[k];  // sum of the eigenvalues
+                             // sum of their squares: tr((J^-1 dH)^2) = |J^-1/2 dH J^-1/2|_F^2 = tr(J^-1 dH J^-1 dH)
+                             double M[D][D];
+                             for (int a = 0; a < D; ++a)
+                                 for (int b = 0; b < D; ++b) {
+                                     double v = 0.0;
+                                     for (int c = 0; c < D; ++c) v += adj[sym_index(D, a, c)] * H[sym_index(D, c, b)];
+                                     M[a][b] = v / st.det[k];
+                                 }
+                             double sq = 0.0;
+                             for (int a = 0; a < D; ++a)
+                                 for (int b = 0; b < D; ++b) sq += M[a][b] * M[b][a];
+                             const double mean = e1 / D, var = std::max(0.0, sq / D - mean * mean);
+                             // (the margin covers the rounding of the variance's difference of squares)
+                             const double lower = mean - std::sqrt(var * (D - 1)) - 1e-8 * std::sqrt(sq);
+                             if (!(lower < 0.0) || -1.0 / lower >= amax) continue;
+                             const double mu = sym_min_pencil_eigenvalue<D>(J, st.det[k], H);
+                             if (mu < 0.0) amax = std::min(amax, -1.0 / mu);
+                         }
+                         line_amax_[L] = amax;
+                     });
     double amax = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) reduction(min : amax) if (n > kPointwiseParallel)
-    for (std::ptrdiff_t kk = 0; kk < std::ptrdiff_t(n); ++kk) {
-        const std::size_t k = std::size_t(kk);
-        const double* J = st.jac.data() + k * NJ;
-        const double* H = dh.data() + k * NJ;
-        // Samuelson's bound: every eigenvalue of the (similar to symmetric) J^-1 dH lies within
-        // sqrt(D - 1) standard deviations of their mean. Only nodes whose bound could set a
-        // smaller step than the best so far need the exact root.
-        double adj[NJ];
-        sym_adjugate<D>(J, adj);
-        const double e1 = sym_dot<D>(adj, H) / st.det[k];  // sum of the eigenvalues
-        // sum of their squares: tr((J^-1 dH)^2) = |J^-1/2 dH J^-1/2|_F^2 = tr(J^-1 dH J^-1 dH)
-        double M[D][D];
-        for (int a = 0; a < D; ++a)
-            for (int b = 0; b < D; ++b) {
-                double v = 0.0;
-                for (int c = 0; c < D; ++c) v += adj[sym_index(D, a, c)] * H[sym_index(D, c, b)];
-                M[a][b] = v / st.det[k];
-            }
-        double sq = 0.0;
-        for (int a = 0; a < D; ++a)
-            for (int b = 0; b < D; ++b) sq += M[a][b] * M[b][a];
-        const double mean = e1 / D, var = std::max(0.0, sq / D - mean * mean);
-        // (the margin covers the rounding of the variance's difference of squares)
-        const double lower = mean - std::sqrt(var * (D - 1)) - 1e-8 * std::sqrt(sq);
-        if (!(lower < 0.0) || -1.0 / lower >= amax) continue;
-        const double mu = sym_min_pencil_eigenvalue<D>(J, st.det[k], H);
-        if (mu < 0.0) amax = std::min(amax, -1.0 / mu);
-    }
+    for (double v : line_amax_) amax = std::min(amax, v);
     return amax;
 }
 

@@ -92,6 +92,12 @@ constexpr double kNearSolution = 1e-6;
 /// converging (the path's own steps stop at 1e-4) and is let finish.
 constexpr double kOnTheWay = 1e-3;
 
+/// The last Newton step solves its linear system to kTolMargin * tol / max |F| (relative). The
+/// step's max |F| lands within a few times kTolMargin * tol (measured: at 0.3, 2-D n = 2049
+/// ended at 0.86 tol, one unlucky case from an extra Newton step, and 3-D n = 129 took as many
+/// Krylov iterations as at 0.1).
+constexpr double kTolMargin = 0.1;
+
 /// A coarse grid of nested iteration that started from the next coarser one's solution is
 /// solved until max |F| is this fraction of the residual the finer grid will start from. That
 /// residual is the difference of the two grids' truncation errors, O(h^2): predicted as this
@@ -209,9 +215,9 @@ public:
                 y[n] = sigma;
             };
             // inexact Newton: relative tolerance ~ |F| (quadratic convergence), never tighter
-            // than needed to reach tol, never looser than forcing_max.
+            // than needed to reach tol (kTolMargin), never looser than forcing_max.
             double eta = std::min(opt_.forcing_max, fmax);
-            eta = std::max(eta, 0.1 * tol / fmax);
+            eta = std::max(eta, kTolMargin * tol / fmax);
             eta = std::min(eta, opt_.forcing_max);
             const KrylovResult kr = fgmres(A, M, rhs, z, eta, opt_.krylov, krylov_work_);
             krylov_ += kr.iterations;

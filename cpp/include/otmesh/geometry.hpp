@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "otmesh/density.hpp"
@@ -22,12 +23,34 @@
 namespace otmesh {
 
 /// Central gradient (size() by D; skipped when grad is null) and packed Hessian (size() by
-/// sym_size(D)) of a grid function on the unknowns. Differences are nested so that rounding is
-/// eps |first differences|, not eps |f|.
+/// sym_size(D); skipped when hess is null) of a grid function on the unknowns. Differences are nested so that rounding
+/// is eps |first differences|, not eps |f|.
 template <int D>
 void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, double* hess);
 
-/// The map on the unknowns: points = xi + grad_h phi (size() by D) and jac = I + H_h phi (packed).
+/// Called by grid_derivatives for each grid line (0 <= line < Layout::lines()) once its nodes'
+/// derivatives are written, with the line's unknowns [k0, k1), possibly from several threads at
+/// once: a pass over the nodes fused into the differencing pass, while the line's results are in
+/// cache (per-line results go to per-line slots, so reductions stay independent of threads).
+using LineHook = std::function<void(std::size_t line, std::size_t k0, std::size_t k1)>;
+
+/// grid_derivatives, then `done` on each line.
+template <int D>
+void grid_derivatives(const Layout<D>& lay, const double* f, double* grad, double* hess, const LineHook& done);
+
+/// Called by line_derivatives for each grid line with its unknowns [k0, k1) and their
+/// derivatives in scratch storage of the calling thread: grad ((k1 - k0) by D, null unless
+/// asked for) and hess ((k1 - k0) by sym_size(D)), valid during the call only.
+using LineDerivatives =
+    std::function<void(std::size_t line, std::size_t k0, std::size_t k1, const double* grad, const double* hess)>;
+
+/// The derivatives of grid_derivatives, line by line, without arrays of the grid's size (for a
+/// pass that consumes them at once, as the admissible step does).
+template <int D>
+void line_derivatives(const Layout<D>& lay, const double* f, bool gradient, const LineDerivatives& use);
+
+/// The map on the unknowns: points = xi + grad_h phi (size() by D) and jac = I + H_h phi (packed;
+/// skipped when jac is null).
 template <int D>
 void map_on_unknowns(const Layout<D>& lay, const double* phi, double* points, double* jac);
 

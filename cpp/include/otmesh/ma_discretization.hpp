@@ -91,16 +91,20 @@ public:
                    bool stencil = true) const;
     /// Largest alpha in (0, inf] with I + H_h(phi + a delta) positive definite at all nodes for
     /// all a in [0, alpha), given J at phi in st: at each node 1 / max(0, -mu_min), mu_min the
-    /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp).
+    /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp). Exact where it is below 1.25
+    /// (the steps a line search takes): a larger result only says the step 1.25 is admissible
+    /// (nodes where J + 1.25 H_h delta is positive definite are not solved for their root).
     double max_admissible_step(const MAState<D>& st, const double* delta) const;
 
 private:
     std::shared_ptr<const Layout<D>> layout_;
     const Density& density_;
-    mutable Vector wrapped_;        ///< evaluation points wrapped into periodic boxes.
-    mutable Vector scratch_hess_;   ///< second differences of a Newton step.
-    Vector base_grad_, base_hess_;  ///< derivatives of phi_ref.
-    Vector xi_;                     ///< coordinates of the unknowns (size() by D).
+    mutable Vector wrapped_;                    ///< evaluation points wrapped into periodic boxes.
+    mutable std::vector<double> line_min_det_;  ///< per grid line: min det J (evaluate).
+    mutable std::vector<int> line_not_pd_;      ///< per grid line: nodes where J is not definite.
+    mutable std::vector<double> line_amax_;     ///< per grid line: admissible step bound.
+    Vector base_grad_, base_hess_;              ///< derivatives of phi_ref.
+    Vector xi_;                                 ///< coordinates of the unknowns (size() by D).
     bool any_periodic_ = false;
 };
 

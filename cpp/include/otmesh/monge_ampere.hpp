@@ -28,33 +28,35 @@
 namespace otmesh {
 
 struct NewtonOptions {
-    int max_iterations = 200;            ///< Newton steps allowed on each grid, continuation included.
-    double rtol = 1e-10;                 ///< target for max |F| on the finest grid.
-    bool nested = true;                  ///< nested iteration from coarser grids.
-    int coarsest_cells = 32;             ///< nested iteration never coarsens an axis below this.
-    double nested_ratio = 0.0;           ///< cells of a grid / cells of the next coarser one; 0: 2^(2/D),
-                                         ///< so each coarser grid has a quarter of the nodes (2 in 2-D;
-                                         ///< in 3-D 1.59 starts the finest grid 2 Newton steps closer
-                                         ///< than halving, at a fraction of the cost).
-    double coarse_rtol = 1e-4;           ///< target on the coarser grids (never below rtol): far below the
-                                         ///< O(1) to O(h^2) difference between consecutive grids'
-                                         ///< solutions, which the finer grid's first steps remove anyway
-                                         ///< (measured: the finest grid's Newton and Krylov counts are
-                                         ///< the same as with 1e-7, the coarse grids' 20-30% lower).
-                                         ///< A grid that starts from a coarser one's solution stops
-                                         ///< earlier, at a tenth of the residual the next grid is
-                                         ///< predicted to start from, when that is larger.
-    int max_continuation_steps = 200;    ///< continuation steps in t before giving up.
-    int continuation_newton = 12;        ///< Newton steps allowed per continuation step.
-    double armijo = 1e-4;                ///< sufficient-decrease constant of the line search.
-    double min_step = 1e-6;              ///< a line search shorter than this fails the Newton step.
-    double forcing_max = 0.1;            ///< largest relative tolerance of a linear solve.
-    double reuse_preconditioner = 1e-2;  ///< below this max |F| a Newton step keeps the previous
-                                         ///< step's multigrid hierarchy (the operator has changed
-                                         ///< by O(max |F|); measured: at most one more Krylov
-                                         ///< iteration, two setups fewer); 0: rebuild every step.
-    MultigridOptions multigrid;          ///< smoothing, cycle and coarsest size of the preconditioner.
-    KrylovOptions krylov;                ///< restart length and iteration cap of FGMRES.
+    int max_iterations = 200;           ///< Newton steps allowed on each grid, continuation included.
+    double rtol = 1e-10;                ///< target for max |F| on the finest grid.
+    bool nested = true;                 ///< nested iteration from coarser grids.
+    int coarsest_cells = 32;            ///< nested iteration never coarsens an axis below this.
+    double nested_ratio = 0.0;          ///< cells of a grid / cells of the next coarser one; 0: 2^(2/D),
+                                        ///< so each coarser grid has a quarter of the nodes (2 in 2-D;
+                                        ///< in 3-D 1.59 starts the finest grid 2 Newton steps closer
+                                        ///< than halving, at a fraction of the cost).
+    double coarse_rtol = 1e-4;          ///< target on the coarser grids (never below rtol): far below the
+                                        ///< O(1) to O(h^2) difference between consecutive grids'
+                                        ///< solutions, which the finer grid's first steps remove anyway
+                                        ///< (measured: the finest grid's Newton and Krylov counts are
+                                        ///< the same as with 1e-7, the coarse grids' 20-30% lower).
+                                        ///< A grid that starts from a coarser one's solution stops
+                                        ///< earlier, at a tenth of the residual the next grid is
+                                        ///< predicted to start from, when that is larger.
+    int max_continuation_steps = 200;   ///< continuation steps in t before giving up.
+    int continuation_newton = 12;       ///< Newton steps allowed per continuation step.
+    double armijo = 1e-4;               ///< sufficient-decrease constant of the line search.
+    double min_step = 1e-6;             ///< a line search shorter than this fails the Newton step.
+    double forcing_max = 0.1;           ///< largest relative tolerance of a linear solve.
+    double reuse_preconditioner = 0.1;  ///< below this max |F| a Newton step keeps the previous
+                                        ///< step's multigrid hierarchy (the operator has changed
+                                        ///< by O(max |F|); measured at 129^3: one more Krylov
+                                        ///< iteration on the finest grid, one setup fewer there,
+                                        ///< 3-5% faster; at 1e-2 one more setup); 0: rebuild
+                                        ///< every step.
+    MultigridOptions multigrid;         ///< smoothing, cycle and coarsest size of the preconditioner.
+    KrylovOptions krylov;               ///< restart length and iteration cap of FGMRES.
 };
 
 enum class SolveStatus {
