@@ -304,8 +304,9 @@ def test_export_hexahedra_and_tetrahedra(tmp_path):
         path = io.write_mesh(m, tmp_path / f"m_{cells}.vtu", cell_type=cells)
         back = meshio.read(path)
         assert np.allclose(back.points, m.points, rtol=0, atol=0)
-        (block,) = back.cells
+        block, faces = back.cells  # the cells, then the boundary faces (test_export_tags.py)
         assert block.type == cells and block.data.shape == (8 * 10 * 12 * per, size)
+        assert faces.type == ("quad" if cells == "hexahedron" else "triangle")
         for k in ("Q_s", "rho", "det_J", "equidistribution_error"):
             assert back.point_data[k].shape == (9 * 11 * 13,)
         P = back.points[block.data]

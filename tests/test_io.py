@@ -27,8 +27,8 @@ def test_mesh_files_round_trip(tmp_path, ring, suffix, cells):
     io.write_mesh(ring, path, cell_type=cells)
     back = meshio.read(path)
     assert np.allclose(back.points[:, :2], np.column_stack([ring.x.ravel(), ring.y.ravel()]), rtol=0, atol=1e-15)
-    (block,) = [b for b in back.cells]
-    assert block.type == cells
+    block, lines = back.cells  # the cells, then the boundary lines (test_export_tags.py)
+    assert block.type == cells and lines.type == "line" and len(lines.data) == 2 * (16 + 20)
     ncells = 16 * 20 * (1 if cells == "quad" else 2)
     assert block.data.shape == (ncells, 4 if cells == "quad" else 3)
     assert np.array_equal(block.data, io._cells(17, 21, cells))

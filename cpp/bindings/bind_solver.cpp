@@ -1,3 +1,5 @@
+#include <optional>
+
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -32,21 +34,50 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
         .def_readonly("message", &R::message)
         .def_readonly("min_corner_jacobian", &R::min_corner_jacobian)
         .def_readonly("min_det", &R::min_det)
-        .def_readonly("rounding_level", &R::rounding_level);
+        .def_readonly("rounding_level", &R::rounding_level)
+        .def_readonly("warm_started", &R::warm_started, "the mesh came from Newton started at phi0")
+        .def_property_readonly(
+            "coarse_phi",
+            [](const R& r) {
+                py::list out;
+                for (const auto& v : r.coarse_phi) out.append(CArray(py::ssize_t(v.size()), v.data()));
+                return out;
+            },
+            "phi on the unknowns of each coarser grid of nested iteration (coarsest first), for coarse_phi0")
+        .def_readonly("coarse_residual", &R::coarse_residual,
+                      "the max |F| each coarser grid ended at, for coarse_residual0");
 
     m.def(
         "solve_monge_ampere",
-        [](const Grid<D>& g, std::shared_ptr<Density> rho, const NewtonOptions& opt, py::object callback) {
+        [](const Grid<D>& g, std::shared_ptr<Density> rho, const NewtonOptions& opt, py::object callback,
+           std::optional<CArray> phi0, std::optional<std::vector<CArray>> coarse_phi0,
+           std::optional<std::vector<double>> coarse_residual0) {
             NewtonCallback cb = [callback](int level, int nlevels, int it, double res) {
                 py::gil_scoped_acquire gil;
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
                 if (!callback.is_none()) callback(level, nlevels, it, res);
             };
+            if (phi0) {
+                const otmesh::Vector start = otmesh_bind::unknowns_of(Layout<D>(g), *phi0, "phi0");
+                std::vector<otmesh::Vector> coarse;
+                if (coarse_phi0)
+                    for (const CArray& c : *coarse_phi0) {
+                        if (c.ndim() != 1) throw std::invalid_argument("coarse_phi0: each entry must be 1-D");
+                        coarse.emplace_back(c.data(), c.data() + c.size());
+                    }
+                py::gil_scoped_release release;
+                return solve_monge_ampere<D>(g, *rho, start, opt, cb, coarse_phi0 ? &coarse : nullptr,
+                                             coarse_residual0 ? &*coarse_residual0 : nullptr);
+            }
             py::gil_scoped_release release;
             return solve_monge_ampere<D>(g, *rho, opt, cb);
         },
         py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
-        "Solve the Monge-Ampere mesh equation on the grid.");
+        py::arg("phi0") = py::none(), py::arg("coarse_phi0") = py::none(), py::arg("coarse_residual0") = py::none(),
+        "Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), "
+        "warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and "
+        "coarse_residual: nested iteration on the change; "
+        "falling back to the cold solve if Newton from the starts does not converge).");
     m.def("nested_grids", &nested_grids<D>, py::arg("grid"), py::arg("options"),
           "The grids of nested iteration, coarsest first.");
     m.def("solver_memory_estimate", &solver_memory_estimate<D>, py::arg("grid"), py::arg("options"),

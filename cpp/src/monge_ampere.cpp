@@ -311,6 +311,16 @@ public:
     const MAState<D>& state() const { return st_; }
     const MADiscretization<D>& discretization() const { return disc_; }
 
+    /// The s that best fits the current state (after make_admissible): the weighted mean of
+    /// log(rho det J), which minimises the weighted 2-norm of F over s (0 if not admissible).
+    double best_s() const {
+        if (!st_.admissible || st_.rho.size() != g_.size()) return 0.0;
+        const double* r = st_.rho.data();
+        const double* d = st_.det.data();
+        const double* w = w_.data();
+        return blocked_sum(g_.size(), [&](std::size_t k) { return w[k] * std::log(r[k] * d[k]); }) / volume_;
+    }
+
     /// Initial s for phi = 0: log of the weighted mean of rho at the grid nodes.
     double initial_s(const Vector& phi) {
         // without the gradient: a density that fails is reported at the grid's own points
@@ -394,15 +404,40 @@ double rounding_level(const Grid<D>& g, const MAState<D>& st, const MAState<D>& 
 }
 
 /// The solve on a box of width about 1 (see solve_monge_ampere).
+/// Where a warm solve starts: phi on the finest grid, and optionally on each coarser grid of
+/// nested iteration (coarsest first; the previous solve's coarse_phi).
+struct WarmStart {
+    const Vector* phi = nullptr;
+    const std::vector<Vector>* coarse = nullptr;
+    const std::vector<double>* coarse_residual = nullptr;  ///< what each coarse grid ended at
+};
+
 template <int D>
 MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
-                                  const NewtonCallback& cb) {
+                                  const NewtonCallback& cb, const WarmStart& warm_start = WarmStart()) {
     if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 || opt.continuation_newton < 1 ||
         !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) || !(opt.forcing_max < 1.0))
         throw std::invalid_argument("Newton options out of range");
     require_dimension(rho, D);
-    const std::vector<Grid<D>> grids = nested_grids(grid, opt);
+    // A warm start with the coarse grids' previous solutions runs nested iteration on the
+    // correction: each grid starts from its own previous phi plus the change the coarser grid
+    // just made, interpolated (the change is smoother and smaller than phi, so its
+    // interpolation error, which sets the finer grid's starting residual, is too). Without
+    // them a warm start solves on the finest grid alone.
+    std::vector<Grid<D>> grids = nested_grids(grid, opt);
+    const bool warm_nested =
+        warm_start.phi && warm_start.coarse && warm_start.coarse->size() + 1 == grids.size() && [&] {
+            for (std::size_t l = 0; l + 1 < grids.size(); ++l)
+                if ((*warm_start.coarse)[l].size() != grids[l].size()) return false;
+            return true;
+        }();
+    if (warm_start.phi && !warm_nested) grids = {grid};
     const int nl = int(grids.size());
+    auto start_of = [&](int l) -> const Vector* {
+        if (!warm_start.phi) return nullptr;
+        return l == nl - 1 ? warm_start.phi : &(*warm_start.coarse)[std::size_t(l)];
+    };
+    Vector change;  // the last grid's phi minus its start (warm nested iteration)
     MongeAmpereResult<D> res;
     res.grid = grid;
     Vector phi;
@@ -412,7 +447,12 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         const auto t0 = Clock::now();
         const Grid<D>& g = grids[std::size_t(l)];
         const bool finest = l == nl - 1;
-        const double tol = finest ? opt.rtol : std::max(opt.rtol, opt.coarse_rtol);
+        double tol = finest ? opt.rtol : std::max(opt.rtol, opt.coarse_rtol);
+        // a warm coarse grid is solved as far as its previous solve went, no further: with an
+        // unchanged density it does not move, and its change is the density's change alone
+        if (warm_nested && !finest && warm_start.coarse_residual &&
+            warm_start.coarse_residual->size() == warm_start.coarse->size())
+            tol = std::max(tol, (*warm_start.coarse_residual)[std::size_t(l)]);
         LevelSolver<D> solver(g, rho, opt, l, nl, cb);
         LevelReport rep;
         for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
@@ -422,9 +462,20 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
         const int plain_max = std::min(opt.max_iterations, 2 * opt.continuation_newton);
-        if (have_guess) {
-            phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
+        const Vector* start = start_of(l);
+        if (start && l > 0 && !have_guess) start = nullptr;  // a coarser grid failed: cold from here
+        if (have_guess || start) {
+            if (start && l == 0) {
+                phi = *start;
+            } else if (start) {
+                phi = interpolate_cubic(grids[std::size_t(l - 1)], change, g);
+                parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + (*start)[k]; });
+            } else {
+                phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
+            }
             solver.make_admissible(phi);
+            // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
+            if (start) s = solver.best_s();
             base = phi;
             solver.set_base(base);
             phi = filled(g.size(), 0.0);
@@ -528,6 +579,16 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             rounding = rounding_level(g, *final_state, solver.state(), max_abs(phi));
         }
         if (!base.empty()) parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + base[k]; });
+        if (const Vector* st = start_of(l); st && !finest)
+            change = [&] {
+                Vector c(phi.size());
+                parallel_set(c.size(), c.data(), [&](std::size_t k) { return phi[k] - (*st)[k]; });
+                return c;
+            }();
+        if (!finest && rep.converged) {
+            res.coarse_phi.push_back(phi);
+            res.coarse_residual.push_back(o.residual);
+        }
         if (!rep.converged && !finest) {
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;
@@ -570,11 +631,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     return res;
 }
 
-}  // namespace
-
 template <int D>
-MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
-                                        const NewtonCallback& cb) {
+MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                  const NewtonCallback& cb, const WarmStart& warm) {
     // The equation is invariant under scaling the box by s (x -> x / s, phi -> phi / s^2, rho
     // evaluated at s x): solve on a box of width about 1, scaled by a power of two so that every
     // coordinate stays exact, whatever the user's units (h^2 would under- or overflow at widths
@@ -582,25 +641,87 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
     double widths[D];
     for (int a = 0; a < D; ++a) widths[a] = grid.axis(a).hi - grid.axis(a).lo;
     const double s = box_scale(widths, D);
-    if (s == 1.0) return solve_on_box(grid, rho, opt, cb);
+    if (s == 1.0) return solve_on_box(grid, rho, opt, cb, warm);
     std::array<Axis, D> axes;
     for (int a = 0; a < D; ++a) {
         const Axis& ax = grid.axis(a);
         axes[std::size_t(a)] = Axis(ax.n, ax.lo / s, ax.hi / s, ax.bc);
     }
     const ScaledDensity scaled(rho, s);
-    MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb);
-    res.grid = grid;
     const double s2 = s * s;
+    auto down = [&](const Vector& v) {
+        Vector out = v;
+        for (double& x : out) x /= s2;
+        return out;
+    };
+    Vector phi_scaled;
+    std::vector<Vector> coarse_scaled;
+    WarmStart w;
+    if (warm.phi) {
+        phi_scaled = down(*warm.phi);
+        w.phi = &phi_scaled;
+    }
+    if (warm.coarse) {
+        for (const Vector& v : *warm.coarse) coarse_scaled.push_back(down(v));
+        w.coarse = &coarse_scaled;
+    }
+    w.coarse_residual = warm.coarse_residual;  // F is scale invariant
+    MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb, w);
+    res.grid = grid;
     for (double& v : res.phi) v *= s2;
+    for (Vector& c : res.coarse_phi)
+        for (double& v : c) v *= s2;
     return res;
 }
 
-#define OTMESH_SOLVER(D)                                                                                      \
-    template struct MongeAmpereResult<D>;                                                                     \
-    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&, \
-                                                        const NewtonCallback&);                               \
-    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                      \
+}  // namespace
+
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                        const NewtonCallback& cb) {
+    return solve_scaled(grid, rho, opt, cb, WarmStart());
+}
+
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const Vector& phi0,
+                                        const NewtonOptions& opt, const NewtonCallback& cb,
+                                        const std::vector<Vector>* coarse_phi0,
+                                        const std::vector<double>* coarse_residual0) {
+    if (phi0.size() != grid.size()) throw std::invalid_argument("phi0: size does not match the grid's unknowns");
+    for (double v : phi0)
+        if (!std::isfinite(v)) throw std::invalid_argument("phi0 has non-finite values");
+    // the warm attempt: plain Newton from the starts, as many steps per grid as one
+    // continuation step gets; no continuation (which restarts from the identity anyway)
+    NewtonOptions warm = opt;
+    warm.max_continuation_steps = 0;
+    warm.max_iterations = std::min(opt.max_iterations, opt.continuation_newton);
+    WarmStart w;
+    w.phi = &phi0;
+    w.coarse = coarse_phi0;
+    w.coarse_residual = coarse_residual0;
+    MongeAmpereResult<D> res = solve_scaled(grid, rho, warm, cb, w);
+    if (res.status == SolveStatus::Converged || res.status == SolveStatus::Stagnated) {
+        res.warm_started = true;
+        res.message += " (warm start)";
+        return res;
+    }
+    // the density moved too far from phi0's: the cold solve, which says so
+    const std::string why = to_string(res.status);
+    const int spent = res.iterations;
+    MongeAmpereResult<D> cold = solve_scaled(grid, rho, opt, cb, WarmStart());
+    cold.message +=
+        " (after a warm start from phi0 that ended " + why + " in " + std::to_string(spent) + " Newton steps)";
+    return cold;
+}
+
+#define OTMESH_SOLVER(D)                                                                                         \
+    template struct MongeAmpereResult<D>;                                                                        \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const Vector&,           \
+                                                        const NewtonOptions&, const NewtonCallback&,             \
+                                                        const std::vector<Vector>*, const std::vector<double>*); \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&,    \
+                                                        const NewtonCallback&);                                  \
+    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                         \
     template std::size_t solver_memory_estimate<D>(const Grid<D>&, const NewtonOptions&);
 OTMESH_SOLVER(2)
 OTMESH_SOLVER(3)

@@ -28,6 +28,8 @@ from . import (  # noqa: E402
     densities,  # noqa: E402
     exact,
     io,
+    mapping,
+    monitors,
     moving,
     plotting,
     prediction,
@@ -35,7 +37,7 @@ from . import (  # noqa: E402
 from .analysis import jacobian, skewness
 from .errors import ConvergenceError, MovingMeshError
 from .mesh import Mesh, MeshResult, SolveReport
-from .solver import release_memory, solve
+from .solver import MongeAmpereSolver, release_memory, solve, uniform_mesh
 
 __version__ = "0.1.0"
 
@@ -44,6 +46,8 @@ __all__ = [
     "conservation",
     "exact",
     "io",
+    "mapping",
+    "monitors",
     "moving",
     "plotting",
     "prediction",
@@ -57,5 +61,7 @@ __all__ = [
     "skewness",
     "release_memory",
     "solve",
+    "MongeAmpereSolver",
+    "uniform_mesh",
     "__version__",
 ]

@@ -361,6 +361,21 @@ class MongeAmpereResult2:
     def rounding_level(self) -> float: ...
     @property
     def status(self) -> str: ...
+    @property
+    def warm_started(self) -> bool:
+        """
+        the mesh came from Newton started at phi0
+        """
+    @property
+    def coarse_phi(self) -> list[numpy.typing.NDArray[numpy.float64]]:
+        """
+        phi on the unknowns of each coarser grid of nested iteration (coarsest first), for coarse_phi0
+        """
+    @property
+    def coarse_residual(self) -> list[float]:
+        """
+        the max |F| each coarser grid ended at, for coarse_residual0
+        """
 
 class MongeAmpereResult3:
     """
@@ -406,6 +421,21 @@ class MongeAmpereResult3:
     def rounding_level(self) -> float: ...
     @property
     def status(self) -> str: ...
+    @property
+    def warm_started(self) -> bool:
+        """
+        the mesh came from Newton started at phi0
+        """
+    @property
+    def coarse_phi(self) -> list[numpy.typing.NDArray[numpy.float64]]:
+        """
+        phi on the unknowns of each coarser grid of nested iteration (coarsest first), for coarse_phi0
+        """
+    @property
+    def coarse_residual(self) -> list[float]:
+        """
+        the max |F| each coarser grid ended at, for coarse_residual0
+        """
 
 class Profile:
     def evaluate(self, s: numpy.typing.NDArray[numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
@@ -734,9 +764,12 @@ def solve_monge_ampere(
     density: Density,
     options: NewtonOptions,
     callback: collections.abc.Callable[[int, int, int, float], None] | None = None,
+    phi0: numpy.typing.NDArray[numpy.float64] | None = None,
+    coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
+    coarse_residual0: collections.abc.Sequence[float] | None = None,
 ) -> MongeAmpereResult2:
     """
-    Solve the Monge-Ampere mesh equation on the grid.
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload
@@ -745,9 +778,12 @@ def solve_monge_ampere(
     density: Density,
     options: NewtonOptions,
     callback: collections.abc.Callable[[int, int, int, float], None] | None = None,
+    phi0: numpy.typing.NDArray[numpy.float64] | None = None,
+    coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
+    coarse_residual0: collections.abc.Sequence[float] | None = None,
 ) -> MongeAmpereResult3:
     """
-    Solve the Monge-Ampere mesh equation on the grid.
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload

@@ -8,7 +8,18 @@ import os
 
 import numpy as np
 
-__all__ = ["save_npz", "load_npz", "to_meshio", "write_mesh", "save", "check_path", "point_data"]
+__all__ = [
+    "save_npz",
+    "load_npz",
+    "to_meshio",
+    "write_mesh",
+    "save",
+    "check_path",
+    "point_data",
+    "boundary_facets",
+    "adapt",
+    "SIDES",
+]
 
 
 def save_npz(result, path) -> str:
@@ -151,6 +162,64 @@ def _cells(*shape_and_type) -> np.ndarray:
     return np.concatenate(tets)
 
 
+SIDES = ("left", "right", "bottom", "top", "front", "back")
+"""Names of the sides of the box: lo and hi of x, of y, of z (tags 1 ... 2 dim in that order)."""
+
+FACET_TYPES = {"quad": "line", "triangle": "line", "hexahedron": "quad", "tetra": "triangle"}
+
+
+def boundary_facets(shape, cell_type: str, bc=None) -> list:
+    """The boundary facets of the grid's cells, side by side: a list of (name, tag, connectivity).
+
+    Facets are lines in 2-D, quadrilaterals (hexahedra) or triangles (tetrahedra) in 3-D, with
+    nodes numbered as in :func:`to_meshio` and oriented with the outward normal (lines run
+    counter-clockwise around the box; faces by the right-hand rule). A boundary triangle is half
+    of a boundary quadrilateral split along the diagonal from its smallest to its largest node,
+    which is the face of the Kuhn tetrahedra next to it. Periodic axes have no boundary.
+
+    Examples
+    --------
+    >>> [(name, tag, f.shape) for name, tag, f in boundary_facets((3, 4), "quad")]
+    [('left', 1, (3, 2)), ('right', 2, (3, 2)), ('bottom', 3, (2, 2)), ('top', 4, (2, 2))]
+    """
+    shape = tuple(int(v) for v in shape)
+    d = len(shape)
+    k = np.arange(int(np.prod(shape))).reshape(shape)
+    periodic = [False] * d if bc is None else [b == "periodic" for b in bc]
+    out = []
+    for a in range(d):
+        if periodic[a]:
+            continue
+        for side in (0, 1):
+            face = np.take(k, 0 if side == 0 else shape[a] - 1, axis=a)
+            tag = 2 * a + side + 1
+            if d == 2:
+                v = face  # the nodes along the other axis, in increasing order
+                seg = np.stack([v[:-1], v[1:]], axis=-1)
+                # counter-clockwise: bottom and right run with the increasing index, top and left against it
+                if (a == 0 and side == 0) or (a == 1 and side == 1):
+                    seg = seg[::-1, ::-1]
+                out.append((SIDES[tag - 1], tag, np.ascontiguousarray(seg)))
+                continue
+            v00, v10, v11, v01 = face[:-1, :-1], face[1:, :-1], face[1:, 1:], face[:-1, 1:]
+            quads = np.stack([v00, v10, v11, v01], axis=-1).reshape(-1, 4)
+            # (e_b x e_c) . e_a is +1 for a = 0 and 2 and -1 for a = 1 (b < c the other axes):
+            # the face order above has normal +e_a times that sign; outward is -e_a on side 0
+            outward = (1 if a != 1 else -1) * (1 if side == 1 else -1)
+            if outward < 0:
+                quads = quads[:, ::-1]
+            if FACET_TYPES[cell_type] == "quad":
+                out.append((SIDES[tag - 1], tag, np.ascontiguousarray(quads)))
+                continue
+            # halves along the diagonal v00 - v11 (smallest to largest node), keeping the orientation
+            if outward > 0:
+                tris = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+            else:  # reversed: (v01, v11, v10, v00): the diagonal is entries 1 and 3
+                tris = np.concatenate([quads[:, [0, 1, 3]], quads[:, [1, 2, 3]]])
+            out.append((SIDES[tag - 1], tag, np.ascontiguousarray(tris)))
+    return out
+
+
 def point_data(result) -> dict:
     """The node fields written with a mesh: Q_s, rho, det J and the equidistribution error."""
     from . import analysis
@@ -175,7 +244,7 @@ def _simplex_measures(points: np.ndarray, cells: np.ndarray) -> np.ndarray:
     return np.linalg.det(E)
 
 
-def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True):
+def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True, boundaries: bool = True):
     """A ``meshio.Mesh`` of a mesh: points (N, 3) in "ij" order (z = 0 in 2-D), cells, point data.
 
     Parameters
@@ -190,6 +259,12 @@ def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True
         Refuse (ValueError) a mesh with invalid cells: a quadrilateral or hexahedron with a
         corner Jacobian <= 0, or a triangle or tetrahedron of non-positive measure. With
         ``check=False`` such a mesh is converted with a TangledMeshWarning.
+    boundaries : bool
+        Add the boundary facets (:func:`boundary_facets`) as a second cell block (lines in 2-D,
+        quadrilaterals or triangles in 3-D), named by side in ``cell_sets`` ("left", "right",
+        "bottom", "top"[, "front", "back"], which scikit-fem reads as ``mesh.boundaries``), and
+        tagged 1 ... 2 dim in the cell data "otmesh:boundary" (0 on the cells), with the tags'
+        names in ``field_data``.
     """
     from . import _checks
     from .analysis import TangledMeshWarning
@@ -210,7 +285,30 @@ def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True
         import warnings
 
         warnings.warn(msg, TangledMeshWarning, stacklevel=2)
-    return meshio.Mesh(points, [(ct, cells)], point_data=point_data(result) if with_data else {})
+    pdata = point_data(result) if with_data else {}
+    if not boundaries:
+        return meshio.Mesh(points, [(ct, cells)], point_data=pdata)
+    sides = boundary_facets(result.shape, ct, result.bc)
+    blocks = [(ct, cells)]
+    cell_sets: dict = {}
+    tags = [np.zeros(len(cells), dtype=np.int32)]
+    if sides:
+        facets = np.concatenate([f for _, _, f in sides])
+        blocks.append((FACET_TYPES[ct], facets))
+        tags.append(np.concatenate([np.full(len(f), tag, dtype=np.int32) for _, tag, f in sides]))
+        start = 0
+        for name, _, f in sides:
+            cell_sets[name] = [np.zeros(0, dtype=np.int64), np.arange(start, start + len(f), dtype=np.int64)]
+            start += len(f)
+    field_data = {name: np.array([tag, dim - 1]) for name, tag, _ in sides}
+    return meshio.Mesh(
+        points,
+        blocks,
+        point_data=pdata,
+        cell_data={"otmesh:boundary": tags},
+        cell_sets=cell_sets,
+        field_data=field_data,
+    )
 
 
 def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool = True, check: bool = True) -> str:
@@ -250,8 +348,13 @@ def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool =
     if file_format is None and path.lower().endswith(".msh"):
         file_format = "gmsh22"  # Gmsh 2.2: what most readers take
     if file_format and file_format.startswith("gmsh"):
-        zeros = [np.zeros(len(b.data), dtype=np.int32) for b in mesh.cells]
-        mesh.cell_data.update({"gmsh:physical": zeros, "gmsh:geometrical": zeros})
+        # physical groups: each side its tag (1 ... 2 dim), the cells the group "domain"
+        domain_tag = 2 * result.dim + 1
+        tags = mesh.cell_data.pop("otmesh:boundary", [np.zeros(len(b.data), dtype=np.int32) for b in mesh.cells])
+        physical = [np.where(t == 0, domain_tag, t).astype(np.int32) for t in tags]
+        mesh.cell_data.update({"gmsh:physical": physical, "gmsh:geometrical": physical})
+        mesh.field_data["domain"] = np.array([domain_tag, result.dim])
+        mesh.cell_sets = {}  # Gmsh 2.2 has physical groups instead
     if path.lower().endswith((".xdmf", ".xmf")) or file_format == "xdmf":
         try:
             import h5py  # noqa: F401  (meshio's XDMF writer needs it)
@@ -290,3 +393,125 @@ def save(result, path, cell_type=None) -> str:
     if p.lower().endswith(".npz"):
         return save_npz(result, p)
     return write_mesh(result, p, cell_type)
+
+
+def _corner_jacobians(points: np.ndarray, cells: np.ndarray, cell_type: str) -> np.ndarray:
+    """The smallest corner Jacobian of each quadrilateral (counter-clockwise) or hexahedron (VTK
+    order), or the signed measure of each triangle or tetrahedron: > 0 for a valid cell."""
+    P = points[cells]
+    if cell_type in ("triangle", "tetra"):
+        return _simplex_measures(points, cells)
+    if cell_type == "quad":
+        out = np.full(len(cells), np.inf)
+        for i in range(4):
+            e1 = P[:, (i + 1) % 4] - P[:, i]
+            e2 = P[:, (i + 3) % 4] - P[:, i]
+            out = np.minimum(out, e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+        return out
+    out = np.full(len(cells), np.inf)
+    for i in range(8):
+        j, top = i % 4, i >= 4
+        if not top:
+            nb = ((j + 1) % 4, (j + 3) % 4, i + 4)
+        else:
+            nb = (4 + (j + 3) % 4, 4 + (j + 1) % 4, j)
+        E = np.stack([P[:, nb[0]] - P[:, i], P[:, nb[1]] - P[:, i], P[:, nb[2]] - P[:, i]], axis=1)
+        out = np.minimum(out, np.linalg.det(E))
+    return out
+
+
+_VOLUME_TYPES = {2: ("triangle", "quad"), 3: ("tetra", "hexahedron")}
+
+
+def adapt(mesh, m, *, check: bool = True, outside: str = "raise"):
+    """Move any meshio mesh of the box through the map of an otmesh mesh.
+
+    Every point p of ``mesh`` goes to x(p), the map of ``m`` between its nodes
+    (:func:`otmesh.mapping.forward`: exact at m's nodes, continuous). So a Gmsh triangulation,
+    a refined quadrilateral mesh or any other mesh of the box becomes a mesh adapted to the
+    density ``m`` equidistributes, with the same connectivity, cell data, cell sets and field
+    data (boundary tags survive). Each moved cell of the volume (triangles, quadrilaterals,
+    tetrahedra, hexahedra) is checked: a positive measure for simplices and positive corner
+    Jacobians otherwise, given that the input cells were (the map of a valid mesh preserves
+    orientation, but a cell much larger than m's cells can fold).
+
+    Parameters
+    ----------
+    mesh : meshio.Mesh
+        A mesh whose points lie in ``m.domain`` (2-D meshes may carry a third coordinate, which
+        must be zero).
+    m : Mesh
+        The otmesh mesh whose map moves the points (2-D or 3-D, same dimension).
+    check : bool
+        Raise ValueError if a moved cell is not valid; with ``check=False`` the mesh is returned
+        with a TangledMeshWarning and the cell data "otmesh:valid" (1 valid, 0 not).
+    outside : {"raise", "clip"}
+        Points outside the box (beyond 1e-12 of its width): refused, or moved onto its boundary.
+
+    Returns
+    -------
+    meshio.Mesh
+
+    Raises
+    ------
+    ValueError
+        A mesh that does not fit the box, a nonzero third coordinate in 2-D, input cells that
+        are already invalid, or (``check=True``) moved cells that are invalid, counted by type.
+
+    Examples
+    --------
+    >>> import numpy as np, meshio, otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 50, 0.25), n=33, domain=((-0.5, 0.5),) * 2)
+    >>> tri = otmesh.io.to_meshio(otmesh.uniform_mesh(9, m.domain), "triangle")
+    >>> moved = adapt(tri, m)
+    >>> moved.cells[0].type, bool(np.allclose(moved.points[0, :2], [m.x[0, 0], m.y[0, 0]]))
+    ('triangle', True)
+    """
+    from . import mapping
+    from .analysis import TangledMeshWarning
+
+    meshio = _meshio()
+    if not isinstance(mesh, meshio.Mesh):
+        raise TypeError(f"mesh must be a meshio.Mesh, got {type(mesh).__name__}")
+    d = m.dim
+    pts = np.asarray(mesh.points, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] < d:
+        raise ValueError(f"the mesh's points must have at least {d} coordinates, got shape {pts.shape}")
+    if pts.shape[1] > d and np.any(pts[:, d:] != 0):
+        raise ValueError(f"a {d}-D map cannot move points with a nonzero coordinate beyond the first {d}")
+    moved = mapping.forward(m, pts[:, :d], outside=outside)
+    new_points = pts.copy()
+    new_points[:, :d] = moved
+    valid_data = []
+    problems = []
+    for block in mesh.cells:
+        ct, cells = block.type, np.asarray(block.data)
+        if ct not in _VOLUME_TYPES[d]:
+            valid_data.append(np.ones(len(cells), dtype=np.int32))
+            continue
+        before = _corner_jacobians(pts[:, :d], cells, ct)
+        sign = np.sign(before)
+        if np.any(sign == 0) or (ct in ("quad", "hexahedron") and np.any(sign < 0)):
+            raise ValueError(f"the input mesh has {int(np.count_nonzero(~(before > 0)))} invalid {ct} cells")
+        after = _corner_jacobians(moved, cells, ct) * (sign if ct in ("triangle", "tetra") else 1.0)
+        ok = after > 0
+        valid_data.append(ok.astype(np.int32))
+        if not ok.all():
+            problems.append(f"{int(np.count_nonzero(~ok))} of {len(cells)} {ct} cells")
+    out = meshio.Mesh(
+        new_points,
+        [(b.type, np.asarray(b.data)) for b in mesh.cells],
+        point_data=dict(mesh.point_data),
+        cell_data={k: list(v) for k, v in mesh.cell_data.items()},
+        cell_sets={k: list(v) for k, v in mesh.cell_sets.items()},
+        field_data=dict(mesh.field_data),
+    )
+    if problems:
+        msg = "moved through the map, " + " and ".join(problems) + " are not valid (folded or inverted)"
+        if check:
+            raise ValueError(msg + "; refine the mesh towards the feature or pass check=False to keep it")
+        import warnings
+
+        warnings.warn(msg, TangledMeshWarning, stacklevel=2)
+        out.cell_data["otmesh:valid"] = valid_data
+    return out

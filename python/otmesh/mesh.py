@@ -188,6 +188,10 @@ class SolveReport:
         Estimate of the smallest max |F| double precision resolves on the finest grid.
     min_det : float
         Smallest det(I + H_h phi) over the nodes.
+    warm_started : bool
+        The mesh came from Newton started at a given phi (:class:`otmesh.MongeAmpereSolver`);
+        False for a cold solve, also when a warm start was tried and the cold solve replaced it
+        (the message says so).
     """
 
     residual: float
@@ -201,6 +205,7 @@ class SolveReport:
     seconds: float
     rounding_level: float
     min_det: float
+    warm_started: bool = False
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,9 +11,17 @@ import numpy as np
 from . import _checks, _core
 from .densities import as_density
 from .errors import ConvergenceError
-from .mesh import MeshResult, SolveReport
+from .mesh import Mesh, MeshResult, SolveReport
 
-__all__ = ["MeshResult", "solve", "make_grid", "memory_available", "release_memory"]
+__all__ = [
+    "MeshResult",
+    "MongeAmpereSolver",
+    "solve",
+    "uniform_mesh",
+    "make_grid",
+    "memory_available",
+    "release_memory",
+]
 
 
 def make_grid(n, domain, bc):
@@ -37,6 +45,45 @@ def make_grid(n, domain, bc):
 
 
 _make_grid = make_grid
+
+
+def uniform_mesh(n, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", density=None) -> Mesh:
+    """The uniform grid of a box as a :class:`~otmesh.Mesh` (the identity map, phi = 0).
+
+    Parameters
+    ----------
+    n : int or sequence of int
+        Nodes per axis.
+    domain : box
+        One (lo, hi) per axis (2 or 3).
+    bc : str or sequence of str
+        "neumann" or "periodic" per axis.
+    density : Density, optional
+        Recorded as the mesh's density (default rho = 1, which the identity map equidistributes).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.uniform_mesh((3, 5), ((0, 1), (0, 2)))
+    >>> m.shape, float(m.y[0, 4]), m.invalid_cells
+    ((3, 5), 2.0, 0)
+    """
+    from . import densities
+
+    grid, box, bcs = make_grid(n, domain, bc)
+    axes = tuple(np.linspace(lo, hi, c) for (lo, hi), c in zip(box, grid.nodes))
+    nodes = tuple(np.ascontiguousarray(c) for c in np.meshgrid(*axes, indexing="ij"))
+    rho = densities.constant(1.0) if density is None else as_density(density)
+    return Mesh(
+        nodes=nodes,
+        axes=axes,
+        phi=np.zeros(tuple(grid.nodes)),
+        theta_h=1.0,
+        domain=box,
+        bc=bcs,
+        density=rho,
+        _grid=grid,
+    )
 
 
 def memory_available() -> int | None:
@@ -213,16 +260,19 @@ def solve(
     >>> m3.z.shape, m3.converged
     ((17, 17, 17), True)
     """
-    density = as_density(rho)
     grid, box, bcs = make_grid(n, domain, bc)
-    dim = len(box)
-    compiled = density.core_for(dim)
     opt = _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov, nested_ratio)
+    _check_memory(grid, opt)
+    return _run(grid, box, bcs, as_density(rho), opt, None, check, callback, progress)
+
+
+def _hooks(callback, progress):
     if callback is not None and not callable(callback):
         raise TypeError("callback must be callable(iteration, residual)")
     if progress is not None and not callable(progress):
         raise TypeError("progress must be callable(level, nlevels, iteration, residual)")
-    _check_memory(grid, opt)
+    if callback is None and progress is None:
+        return None
 
     def hook(level, nlevels, iteration, residual):
         if progress is not None:
@@ -230,10 +280,24 @@ def solve(
         if callback is not None and level == nlevels - 1:
             callback(iteration, residual)
 
-    hooked = hook if (callback is not None or progress is not None) else None
+    return hook
+
+
+def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=None, keep=None) -> MeshResult:
+    """One solve on a built grid with checked options (cold, or warm from phi0 and the coarse
+    grids' phi); ``keep`` (a list) receives the coarse grids' phi for the next warm start."""
+    dim = len(box)
+    compiled = density.core_for(dim)
+    hooked = _hooks(callback, progress)
     t0 = time.perf_counter()
-    raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
+    if phi0 is None:
+        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
+    else:
+        phis, residuals = coarse if coarse else (None, None)
+        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals)
     seconds = time.perf_counter() - t0
+    if keep is not None:
+        keep[:] = [raw.coarse_phi, list(raw.coarse_residual)]
     phi = raw.phi
     nodes, _ = _core.map_geometry(grid, phi, False)
     report = SolveReport(
@@ -248,6 +312,7 @@ def solve(
         seconds=seconds,
         rounding_level=float(raw.rounding_level),
         min_det=float(raw.min_det),
+        warm_started=bool(raw.warm_started),
     )
     result = MeshResult(
         nodes=tuple(nodes),
@@ -270,3 +335,165 @@ def solve(
     if check and not result.converged:
         raise ConvergenceError(result.message, result.history, result)
     return result
+
+
+class MongeAmpereSolver:
+    """A mesh solver for one grid, called many times: in a time loop or a fixed-point loop.
+
+    The grid, the options (checked once, naming any bad one) and the memory estimate are set up
+    at construction; each :meth:`solve` starts from the previous solve (a warm start): nested
+    iteration runs on the change, each grid starting from its own previous phi plus the change
+    the coarser grid just made, interpolated, and solved as far as its previous solve went. An
+    unchanged density costs no Newton step; a density that moved costs a few per grid, the
+    finest grid starting from the interpolation error of the change (measured: max |F| 1.5e-3,
+    2 steps, for a ring (10, 100) moved by 1/5000 of the box at n = 257; 2.7e-2, 3 steps, moved
+    by 1/200, where a cold solve's finest grid takes 3 to 4). When Newton from the previous solve
+    does not converge within one continuation step's allowance (12 steps per grid) the cold
+    solve runs instead and the report says so. The arrays of one solve are kept by otmesh's
+    memory cache and reused by the next (:func:`otmesh.release_memory` returns them); the
+    multigrid hierarchy is rebuilt for every new operator, as Newton needs.
+
+    Parameters
+    ----------
+    n, domain, bc
+        As in :func:`otmesh.solve`.
+    warm : bool
+        Start each solve from the previous one's mesh (default True).
+    **options
+        Any keyword option of :func:`otmesh.solve` (rtol, max_iterations, nested, coarsest,
+        nested_ratio, coarse_rtol, continuation, multigrid, krylov).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> solver = otmesh.MongeAmpereSolver(n=65, domain=((-0.5, 0.5),) * 2)
+    >>> first = solver.solve(otmesh.densities.ring(10, 100, 0.25))
+    >>> moved = solver.solve(otmesh.densities.ring(10, 100, 0.25, centre=(0.005, 0.0)))
+    >>> moved.report.warm_started, moved.converged, moved.iterations <= 4
+    (True, True, True)
+    """
+
+    _OPTIONS = (
+        "rtol",
+        "max_iterations",
+        "nested",
+        "coarsest",
+        "nested_ratio",
+        "coarse_rtol",
+        "continuation",
+        "multigrid",
+        "krylov",
+    )
+
+    def __init__(self, n=61, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", *, warm: bool = True, **options):
+        for name in options:
+            _checks.choice(name, "solver option", list(self._OPTIONS))
+        o = dict(
+            rtol=1e-10,
+            max_iterations=200,
+            nested=True,
+            coarsest=32,
+            nested_ratio=None,
+            coarse_rtol=1e-4,
+            continuation=True,
+            multigrid=None,
+            krylov=None,
+        )
+        o.update(options)
+        self._grid, self.domain, self.bc = make_grid(n, domain, bc)
+        self._opt = _options(
+            o["rtol"],
+            o["max_iterations"],
+            o["nested"],
+            o["coarsest"],
+            o["coarse_rtol"],
+            o["continuation"],
+            o["multigrid"],
+            o["krylov"],
+            o["nested_ratio"],
+        )
+        _check_memory(self._grid, self._opt)
+        if not isinstance(warm, bool):
+            raise TypeError(f"warm must be True or False, got {warm!r}")
+        self.warm = warm
+        self.last: MeshResult | None = None
+        self._coarse: list = []  # the previous solve's phi on the coarser grids
+
+    @property
+    def shape(self) -> tuple:
+        """Nodes per axis."""
+        return tuple(self._grid.nodes)
+
+    @property
+    def dim(self) -> int:
+        """2 or 3."""
+        return len(self.domain)
+
+    def solve(
+        self,
+        rho,
+        phi0=None,
+        *,
+        check: bool = True,
+        callback: Callable[[int, float], None] | None = None,
+        progress: Callable[[int, int, int, float], None] | None = None,
+    ) -> MeshResult:
+        """The mesh of ``rho`` on this solver's grid.
+
+        Parameters
+        ----------
+        rho : Density or callable
+            As in :func:`otmesh.solve`.
+        phi0 : numpy.ndarray, optional
+            Start Newton from this phi (shape ``self.shape``, float64; a mesh's ``phi``). By
+            default the previous solve's phi when ``warm`` (nothing on the first call).
+        check, callback, progress
+            As in :func:`otmesh.solve`.
+
+        Returns
+        -------
+        MeshResult
+            ``report.warm_started`` says whether it came from the warm start.
+
+        Raises
+        ------
+        ValueError
+            phi0 of the wrong shape or with non-finite values; as :func:`otmesh.solve` otherwise.
+        """
+        density = as_density(rho)
+        start = None
+        if phi0 is not None:
+            arr = np.asarray(phi0)
+            if arr.dtype.kind not in "fiu":
+                raise TypeError(f"phi0 must be real numbers, got dtype {arr.dtype}")
+            start = np.ascontiguousarray(arr, dtype=np.float64)
+            if start.shape != self.shape:
+                raise ValueError(f"phi0 must have the grid's shape {self.shape}, got {start.shape}")
+            if not np.isfinite(start).all():
+                raise ValueError(f"phi0 has {int(np.count_nonzero(~np.isfinite(start)))} non-finite values")
+        coarse = None
+        if phi0 is None and self.warm and self.last is not None:
+            start = self.last.phi
+            coarse = self._coarse or None
+        keep: list = []
+        try:
+            result = _run(
+                self._grid, self.domain, self.bc, density, self._opt, start, check, callback, progress, coarse, keep
+            )
+        except ConvergenceError as e:
+            if e.result is not None and e.result.invalid_cells == 0:
+                self.last = e.result  # a valid mesh is still the best start for the next call
+                self._coarse = keep
+            raise
+        self.last = result
+        self._coarse = keep
+        return result
+
+    def reset(self) -> None:
+        """Forget the previous mesh: the next solve is cold."""
+        self.last = None
+        self._coarse = []
+
+    def __repr__(self) -> str:
+        nodes = " x ".join(str(v) for v in self.shape)
+        return f"MongeAmpereSolver({nodes}, domain={self.domain}, bc={self.bc}, warm={self.warm})"

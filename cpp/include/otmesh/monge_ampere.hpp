@@ -94,10 +94,14 @@ struct MongeAmpereResult {
     Vector history;                   ///< max |F| before each Newton step on the finest grid, and at the end.
     std::vector<LevelReport> levels;  ///< coarsest first.
     SolveStatus status = SolveStatus::MaxIterations;
-    std::string message;               ///< why it stopped, in words.
-    double min_corner_jacobian = 0.0;  ///< min corner Jacobian of the physical cells (> 0: valid).
-    double min_det = 0.0;              ///< min det(I + H phi) over nodes.
-    double rounding_level = 0.0;       ///< estimate of the smallest max |F| double precision resolves.
+    std::string message;                  ///< why it stopped, in words.
+    double min_corner_jacobian = 0.0;     ///< min corner Jacobian of the physical cells (> 0: valid).
+    double min_det = 0.0;                 ///< min det(I + H phi) over nodes.
+    double rounding_level = 0.0;          ///< estimate of the smallest max |F| double precision resolves.
+    bool warm_started = false;            ///< the mesh came from Newton started at a given phi0.
+    std::vector<Vector> coarse_phi;       ///< phi on each coarser grid of nested iteration (coarsest
+                                          ///< first; for warm-starting the next solve), when all converged.
+    std::vector<double> coarse_residual;  ///< the max |F| each of those grids ended at.
     bool converged() const { return status == SolveStatus::Converged; }
 };
 
@@ -109,6 +113,22 @@ template <int D>
 MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
                                         const NewtonOptions& options = NewtonOptions(),
                                         const NewtonCallback& callback = NewtonCallback());
+
+/// The same, warm-started from phi0 (the unknowns of `grid`, say the previous solve's phi in a
+/// time loop), made admissible first (scaled towards the identity where it would fold) and
+/// with s fitted to it. With `coarse_phi0` (the previous solve's coarse_phi) nested iteration
+/// runs on the change: each grid starts from its previous phi plus the coarser grid's change,
+/// interpolated, each coarse grid solved to the residual of its previous solve
+/// (`coarse_residual0`, the previous coarse_residual); without them Newton runs on the finest
+/// grid alone. If that does not converge
+/// within `continuation_newton` steps per grid the cold solve runs instead, and its message
+/// says so; `warm_started` tells which mesh came back.
+template <int D>
+MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const Vector& phi0,
+                                        const NewtonOptions& options = NewtonOptions(),
+                                        const NewtonCallback& callback = NewtonCallback(),
+                                        const std::vector<Vector>* coarse_phi0 = nullptr,
+                                        const std::vector<double>* coarse_residual0 = nullptr);
 
 /// The grids of nested iteration for `grid`, coarsest first (the last is `grid`).
 template <int D>

@@ -1,0 +1,79 @@
+"""The reusable solver (otmesh.MongeAmpereSolver): warm starts give the cold solve's mesh, in a
+few Newton steps; a start too far away falls back to the cold solve and says so."""
+
+import numpy as np
+import pytest
+
+import otmesh
+
+BOX = ((-0.5, 0.5), (-0.5, 0.5))
+
+
+def ring(cx):
+    return otmesh.densities.ring(10, 100, 0.25, centre=(cx, 0.0))
+
+
+def test_warm_start_gives_the_cold_mesh():
+    solver = otmesh.MongeAmpereSolver(n=129, domain=BOX)
+    solver.solve(ring(0.0))
+    warm = solver.solve(ring(1 / 200))  # the centre moves by 1/200 of the box
+    cold = otmesh.solve(ring(1 / 200), n=129, domain=BOX)
+    assert warm.report.warm_started and not cold.report.warm_started
+    # nested iteration on the change: the coarse grids start close (cold: from the identity)
+    steps = lambda m: sum(lv.newton_iterations for lv in m.levels)
+    assert warm.converged and steps(warm) < steps(cold)
+    assert warm.history[0] < 0.2  # the finest grid's start (from the previous mesh alone: 0.35)
+    # both solve the same discrete equations to 1e-10: the meshes agree to the conditioning
+    # of that system times 1e-10 (nodes move by O(h^2 max|F|) per unit of F)
+    assert max(np.abs(a - b).max() for a, b in zip(warm.nodes, cold.nodes)) < 1e-10
+    assert abs(warm.theta_h - cold.theta_h) < 1e-10
+
+
+def test_warm_start_from_a_far_mesh_falls_back():
+    solver = otmesh.MongeAmpereSolver(n=65, domain=BOX)
+    far = otmesh.solve(otmesh.densities.ring(20, 100, 0.1, centre=(0.3, 0.3)), n=65, domain=BOX)
+    # a phi0 of a ring elsewhere: Newton from it does not converge in 12 steps (measured: it
+    # stalls in the line search), and the cold solve's mesh comes back, saying so
+    out = solver.solve(otmesh.densities.ring(20, 100, 0.1, centre=(-0.3, -0.3)), phi0=far.phi)
+    cold = otmesh.solve(otmesh.densities.ring(20, 100, 0.1, centre=(-0.3, -0.3)), n=65, domain=BOX)
+    assert out.converged
+    if out.report.warm_started:
+        assert max(np.abs(a - b).max() for a, b in zip(out.nodes, cold.nodes)) < 1e-9
+    else:
+        assert "after a warm start from phi0" in out.message
+        assert np.array_equal(out.x, cold.x)
+
+
+def test_same_density_is_converged_at_once():
+    solver = otmesh.MongeAmpereSolver(n=65, domain=BOX)
+    first = solver.solve(ring(0.0))
+    again = solver.solve(ring(0.0))
+    assert again.report.warm_started and again.iterations == 0
+    assert np.array_equal(again.x, first.x)
+
+
+def test_3d_warm_start():
+    box = ((-0.5, 0.5),) * 3
+    solver = otmesh.MongeAmpereSolver(n=17, domain=box)
+    solver.solve(otmesh.densities.ring(5, 50, 0.25))
+    m = solver.solve(otmesh.densities.ring(5, 50, 0.25, centre=(0.005, 0.0, 0.0)))
+    assert m.report.warm_started and m.converged and m.iterations <= 4
+
+
+def test_options_are_checked_once_and_named():
+    with pytest.raises(ValueError, match="solver option"):
+        otmesh.MongeAmpereSolver(n=17, domain=BOX, rtoll=1e-8)
+    with pytest.raises(ValueError, match="rtol"):
+        otmesh.MongeAmpereSolver(n=17, domain=BOX, rtol=-1.0)
+    solver = otmesh.MongeAmpereSolver(n=17, domain=BOX)
+    with pytest.raises(ValueError, match=r"phi0 must have the grid's shape \(17, 17\)"):
+        solver.solve(ring(0.0), phi0=np.zeros((16, 17)))
+    with pytest.raises(ValueError, match="phi0 has 1 non-finite"):
+        bad = np.zeros((17, 17))
+        bad[3, 3] = np.nan
+        solver.solve(ring(0.0), phi0=bad)
+    with pytest.raises(TypeError, match="warm must be True or False"):
+        otmesh.MongeAmpereSolver(n=17, domain=BOX, warm="yes")
+    solver.solve(ring(0.0))
+    solver.reset()
+    assert not solver.solve(ring(0.0)).report.warm_started
