@@ -4,6 +4,9 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
+
+from otmesh.cli import main
 
 
 def run(*args):
@@ -76,3 +79,49 @@ def test_mixed_bc_sinusoid():
     r = run("mesh", "--density", "sinusoid", "--n", "41", "--bc", "periodic,neumann")
     assert r.returncode == 0, r.stderr
     assert "bc=periodic,neumann" in r.stdout
+
+
+def test_mesh_of_a_density_file_and_a_callable(tmp_path, capsys):
+    import numpy as np
+
+    x, y = np.meshgrid(np.linspace(0, 2, 41), np.linspace(0, 1, 21), indexing="ij")
+    np.save(tmp_path / "rho.npy", 1 + 20 * np.exp(-100 * ((x - 0.7) ** 2 + (y - 0.4) ** 2)))
+    (tmp_path / "dens.py").write_text("import numpy as np\n\ndef rho(x, y):\n    return 1 + 5 * np.exp(-50 * x * x)\n")
+    out = tmp_path / "m.npz"
+    assert (
+        main(
+            [
+                "mesh",
+                "--density-file",
+                str(tmp_path / "rho.npy"),
+                "--domain",
+                "0",
+                "2",
+                "0",
+                "1",
+                "--n",
+                "33",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    assert "file" in capsys.readouterr().out and out.exists()
+    assert main(["mesh", "--density-callable", f"{tmp_path / 'dens.py'}:rho", "--n", "17"]) == 0
+    assert "converged" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--density-callable", "no_such_module_xyz:rho"], "cannot import module 'no_such_module_xyz'"),
+        (["--density-callable", "os:no_such_name"], "'os' has no 'no_such_name'"),
+        (["--density-callable", "rho"], "MODULE:FUNCTION"),
+        (["--density-file", "/nonexistent/rho.npy"], "no such file"),
+    ],
+)
+def test_user_density_errors(args, message, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["mesh", *args, "--n", "9"])
+    assert e.value.code == 2 and message in capsys.readouterr().err

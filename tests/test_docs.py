@@ -14,6 +14,11 @@ MODULES = [
     "otmesh.exact.linear",
     "otmesh.exact.radial",
     "otmesh.exact.profiles",
+    "otmesh.mapping",
+    "otmesh.monitors",
+    "otmesh.solver",
+    "otmesh.mesh",
+    "otmesh.io",
 ]
 
 

@@ -37,6 +37,8 @@ EPILOG = """examples:
   otmesh mesh --density shock --alpha 50 --direction 1 1 --n 64 --bc periodic --out shock.npz
   otmesh mesh --density sinusoid --alpha1 50 --alpha2 50 --n 60 --bc periodic,neumann
   otmesh mesh --density ring --n 65 65 65 --domain -0.5 0.5 -0.5 0.5 -0.5 0.5 --out ring3d.vtu
+  otmesh mesh --density-file rho.npy --domain 0 1 0 1 --n 129 --out adapted.msh
+  otmesh mesh --density-callable mydens.py:rho --domain 0 2 0 1 --n 65 --out adapted.vtu
 
 The dimension is that of --domain (4 numbers: 2-D, 6: 3-D), else the number of --n values (3: 3-D),
 else --dim. The .npz file holds x, y (and z) physical nodes, xi, eta (zeta), phi, theta, theta_h and
@@ -88,6 +90,65 @@ def _density_from_args(a, dim: int) -> densities.Density:
     return densities.constant(1.0)
 
 
+def _load_callable(spec: str):
+    """``module:function`` or ``path/to/file.py:function`` -> the function (ValueError naming
+    what is missing)."""
+    import importlib
+    import importlib.util
+    import os
+
+    if ":" not in spec:
+        raise ValueError(f"--density-callable takes MODULE:FUNCTION or FILE.py:FUNCTION, got {spec!r}")
+    where, _, name = spec.rpartition(":")
+    if where.endswith(".py"):
+        if not os.path.isfile(where):
+            raise ValueError(f"--density-callable: no such file {where!r}")
+        mod_spec = importlib.util.spec_from_file_location("_otmesh_user_density", where)
+        if mod_spec is None or mod_spec.loader is None:
+            raise ValueError(f"--density-callable: cannot load {where!r} as Python")
+        module = importlib.util.module_from_spec(mod_spec)
+        try:
+            mod_spec.loader.exec_module(module)
+        except Exception as e:
+            raise ValueError(f"--density-callable: running {where!r} failed: {type(e).__name__}: {e}") from None
+    else:
+        try:
+            module = importlib.import_module(where)
+        except ImportError as e:
+            raise ValueError(f"--density-callable: cannot import module {where!r} ({e})") from None
+    f = getattr(module, name, None)
+    if f is None:
+        raise ValueError(f"--density-callable: {where!r} has no {name!r}")
+    if not callable(f):
+        raise ValueError(f"--density-callable: {where}:{name} is not callable")
+    return f
+
+
+def _user_density(a, dim: int, domain):
+    """The density of --density-file (samples of rho on a uniform grid of the domain, .npy) or
+    --density-callable, or None."""
+    import numpy as np
+
+    if a.density_file and a.density_callable:
+        raise ValueError("give --density-file or --density-callable, not both")
+    if a.density_file:
+        try:
+            values = np.load(a.density_file, allow_pickle=False)
+        except FileNotFoundError:
+            raise ValueError(f"--density-file: no such file {a.density_file!r}") from None
+        except Exception as e:
+            raise ValueError(f"--density-file: {a.density_file!r} is not a .npy array ({e})") from None
+        if values.ndim != dim:
+            raise ValueError(
+                f"--density-file: the array has {values.ndim} axes but the domain has {dim}; "
+                "give --domain with one interval per axis of the array"
+            )
+        return densities.sampled(values, domain)
+    if a.density_callable:
+        return densities.from_callable(_load_callable(a.density_callable), dim=dim)
+    return None
+
+
 def _or(value, default):
     return default if value is None else value
 
@@ -131,9 +192,20 @@ def _mesh(a) -> int:
     from . import io
     from .solver import make_grid, solve
 
+    if a.density_file and a.domain is None:
+        import numpy as np
+
+        try:
+            ndim = np.load(a.density_file, mmap_mode="r", allow_pickle=False).ndim
+        except Exception:
+            ndim = None
+        if ndim in (2, 3):
+            a.dim = ndim
     dim = _dimension(a)
     info = DENSITIES[a.density]
-    if a.domain is None:
+    if a.domain is None and (a.density_file or a.density_callable):
+        domain = ((0.0, 1.0),) * dim  # a user's density: the unit box unless --domain says
+    elif a.domain is None:
         domain = (info[1],) * dim
     else:
         domain = tuple((a.domain[2 * k], a.domain[2 * k + 1]) for k in range(dim))
@@ -141,7 +213,14 @@ def _mesh(a) -> int:
     if len(a.n) not in (1, dim):
         raise ValueError(f"--n takes one value or {dim} (one per axis) in {dim}-D, got {len(a.n)}")
     n = a.n[0] if len(a.n) == 1 else tuple(a.n)
-    rho = _density_from_args(a, dim)
+    rho = _user_density(a, dim, domain) or _density_from_args(a, dim)
+    label = (
+        f"file {a.density_file}"
+        if a.density_file
+        else f"callable {a.density_callable}"
+        if a.density_callable
+        else a.density
+    )
     if a.out:
         io.check_path(a.out)  # an unknown suffix or a missing meshio fails before the solve
         if a.cells is not None and a.cells not in io.CELL_TYPES[dim]:
@@ -179,10 +258,10 @@ def _mesh(a) -> int:
     if a.plot:
         from .plotting import save_mesh_picture
 
-        save_mesh_picture(m, a.plot, title=f"{a.density}: {' x '.join(str(v) for v in m.shape)} nodes")
+        save_mesh_picture(m, a.plot, title=f"{label}: {' x '.join(str(v) for v in m.shape)} nodes")
     state = "converged" if m.converged else f"NOT converged ({m.status})"
     print(
-        f"{a.density} {'x'.join(str(v) for v in m.shape)} bc={','.join(m.bc)}: {state}, "
+        f"{label} {'x'.join(str(v) for v in m.shape)} bc={','.join(m.bc)}: {state}, "
         f"{m.iterations} Newton steps on the finest grid, max|F| = {m.residual:.2e}, "
         f"theta = {m.theta:.6g}, {m.seconds:.3f} s, min cell {'area' if dim == 2 else 'volume'} = {m.min_cell_area:.3e}"
         + (f", saved {a.out}" if a.out else "")
@@ -209,7 +288,8 @@ def build_parser() -> argparse.ArgumentParser:
     mp = sub.add_parser(
         "mesh",
         help="compute the mesh for a density and save it",
-        description="Compute the optimal-transport mesh for a built-in density; print a one-line "
+        description="Compute the optimal-transport mesh for a built-in density or your own "
+        "(--density-file, --density-callable); print a one-line "
         "summary (iterations, residual, time, min cell area) and optionally save it (.npz) and plot it.",
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -219,6 +299,19 @@ def build_parser() -> argparse.ArgumentParser:
         default="ring",
         choices=list(DENSITIES),
         help="density family: " + "; ".join(f"{k}: {v[0]}" for k, v in DENSITIES.items()),
+    )
+    mp.add_argument(
+        "--density-file",
+        metavar="FILE.npy",
+        help="your own density: samples of rho > 0 on a uniform grid of --domain including both ends "
+        "(a 2-D or 3-D numpy array saved with numpy.save, indexing='ij'; the unit box without --domain), "
+        "interpolated smoothly between them",
+    )
+    mp.add_argument(
+        "--density-callable",
+        metavar="MODULE:FUNCTION",
+        help="your own density: a Python function rho(x, y) or rho(x, y, z) on numpy arrays, from an "
+        "importable module (mypkg.dens:rho) or a file (path/to/dens.py:rho); the unit box without --domain",
     )
     g = mp.add_argument_group("density parameters (defaults depend on --density)")
     g.add_argument("--alpha1", type=float, help="feature height (ring, blowup, sinusoid)")

@@ -355,7 +355,13 @@ def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool =
         mesh.cell_data.update({"gmsh:physical": physical, "gmsh:geometrical": physical})
         mesh.field_data["domain"] = np.array([domain_tag, result.dim])
         mesh.cell_sets = {}  # Gmsh 2.2 has physical groups instead
-    if path.lower().endswith((".xdmf", ".xmf")) or file_format == "xdmf":
+    # the side names travel as the otmesh:boundary cell data (and Gmsh's physical groups);
+    # meshio's other writers cannot store cell sets and would convert them with a warning
+    mesh.cell_sets = {}
+    xdmf = path.lower().endswith((".xdmf", ".xmf")) or file_format == "xdmf"
+    if xdmf and result.dim == 2:
+        mesh.points = np.ascontiguousarray(mesh.points[:, :2])  # XDMF takes XY geometry: a 2-D mesh to DOLFINx
+    if xdmf:
         try:
             import h5py  # noqa: F401  (meshio's XDMF writer needs it)
         except ImportError:

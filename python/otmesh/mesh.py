@@ -157,6 +157,38 @@ class Mesh:
         """Number of cells with a corner Jacobian <= 0 (0 for every mesh the solver returns)."""
         return int(np.count_nonzero(~(self.corner_jacobians > 0)))
 
+    # --- the map between the nodes
+    def map(self, points, *, outside: str = "raise") -> np.ndarray:
+        """The images x(xi) of computational points (k, dim) under the mesh's map: the
+        multilinear interpolant of the nodes, exact at the nodes and continuous
+        (:func:`otmesh.mapping.forward`; ``outside`` is "raise" or "clip").
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh(5, ((0, 1), (0, 1)))
+        >>> m.map([[0.3, 0.6]]).tolist()
+        [[0.3, 0.6]]
+        """
+        from . import mapping
+
+        return mapping.forward(self, points, outside=outside)
+
+    def inverse_map(self, points, *, outside: str = "raise") -> np.ndarray:
+        """The computational points xi (k, dim) whose images are the given physical points
+        (:func:`otmesh.mapping.inverse`).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh(5, ((0, 2), (0, 1)))
+        >>> m.inverse_map([[1.5, 0.25]]).tolist()
+        [[1.5, 0.25]]
+        """
+        from . import mapping
+
+        return mapping.inverse(self, points, outside=outside)
+
     def __repr__(self) -> str:
         return f"Mesh(shape={self.shape}, bc={self.bc}, theta_h={self.theta_h:.6g})"
 
