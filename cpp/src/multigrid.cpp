@@ -14,7 +14,7 @@ struct Multigrid<D, T>::Level {
     const Stencil<D, T>* A = nullptr;   ///< this level's operator (level 0: the caller's).
     Stencil<D, T> own;                  ///< storage for coarse operators.
     std::unique_ptr<Transfer<D>> down;  ///< to the next coarser level.
-    Vector inv_diag;                    ///< 1 / diagonal, for the smoother.
+    Vector inv_diag;                    ///< 1 / diagonal, for the smoother (double hierarchies).
     Stencil<D, bfloat16> smooth;        ///< A rounded to bfloat16 for the smoother (float hierarchies)
     Array<float> centre;                ///< and its diagonal, absorbing the rounding of the others.
     Vector r, bc, xc;                   ///< work space.
@@ -61,11 +61,12 @@ void Multigrid<D, T>::compute(const Stencil<D, T>& fine) {
         if (L.down) L.down->galerkin(*L.A, levels_[l + 1]->own);
         if (l + 1 < levels_.size()) {
             const auto& d = L.A->slot(Stencil<D, T>::kCentre);
-            L.inv_diag.resize(d.size());
             const std::ptrdiff_t nd = std::ptrdiff_t(d.size());
+            if constexpr (!std::is_same_v<T, float>) {
+                L.inv_diag.resize(d.size());
 #pragma omp parallel for schedule(static) if (nd > 65536)
-            for (std::ptrdiff_t k = 0; k < nd; ++k) L.inv_diag[std::size_t(k)] = 1.0 / double(d[std::size_t(k)]);
-            if constexpr (std::is_same_v<T, float>) {
+                for (std::ptrdiff_t k = 0; k < nd; ++k) L.inv_diag[std::size_t(k)] = 1.0 / double(d[std::size_t(k)]);
+            } else {
                 if (L.smooth.size() != L.A->size() || L.smooth.pattern() != L.A->pattern())
                     L.smooth = Stencil<D, bfloat16>(L.A->layout_ptr(), L.A->pattern());
                 // the off-diagonal slots rounded; the diagonal takes their rounding errors, so
@@ -141,7 +142,7 @@ void Multigrid<D, T>::cycle_level(std::size_t l, const double* b, double* x) {
     }
     auto smooth = [&](bool reverse) {
         if constexpr (std::is_same_v<T, float>)
-            gauss_seidel(L.smooth, L.centre.data(), L.inv_diag.data(), b, x, reverse);
+            gauss_seidel(L.smooth, L.centre.data(), nullptr, b, x, reverse);
         else
             gauss_seidel(*L.A, L.inv_diag.data(), b, x, reverse);
     };

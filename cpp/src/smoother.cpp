@@ -1,6 +1,7 @@
 #include "otmesh/smoother.hpp"
 
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "stencil_kernel.hpp"
@@ -24,7 +25,7 @@ OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, const C* centre, std::size
     const std::size_t base = L * std::size_t(ml);
     double* xr = x + base;
     const double* br = b + base;
-    const double* dr = inv_diag + base;
+    const double* dr = inv_diag ? inv_diag + base : nullptr;
     const T* cm = A.slot(3 * qc).data() + base;
     const C* c0 = centre + base;
     const T* cp = A.slot(3 * qc + 2).data() + base;
@@ -33,7 +34,12 @@ OTMESH_KERNEL void relax_line(const Stencil<D, T>& A, const C* centre, std::size
     r[0] = br[0] - k.template sum<true>(0, jm_end[0], jp_end[0]);
     r[ml - 1] = br[ml - 1] - k.template sum<true>(ml - 1, jm_end[ml - 1], jp_end[ml - 1]);
     auto update = [&](int j, int jm, int jp) {
-        xr[j] += (r[j] - double(cm[j]) * xr[jm] - double(c0[j]) * xr[j] - double(cp[j]) * xr[jp]) * dr[j];
+        const double d = double(c0[j]);
+        const double res = r[j] - double(cm[j]) * xr[jm] - d * xr[j] - double(cp[j]) * xr[jp];
+        if constexpr (std::is_same_v<T, bfloat16>)
+            xr[j] += res / d;  // the low-precision smoother: one array fewer to stream
+        else
+            xr[j] += res * dr[j];
     };
     for (std::size_t qq = 0; qq < ncc; ++qq) {
         // a class is every other index (or one index alone): its interior part is a stride-2

@@ -51,7 +51,7 @@ __all__ = ["arc_length", "interpolation_error", "recover", "intensity", "exponen
 _NORMS = {"L2": (0, 2.0), "H1": (1, 2.0), "Linf": (0, np.inf)}
 
 
-def exponent(norm: str = "H1", dim: int = 2, p: float | None = None) -> float:
+def exponent(norm: str = "L2", dim: int = 2, p: float | None = None) -> float:
     """gamma of the interpolation-error monitor rho = (1 + |H u| / alpha)^gamma.
 
     Parameters
@@ -531,7 +531,7 @@ def arc_length(
 
 def interpolation_error(
     u,
-    norm: str = "H1",
+    norm: str = "L2",
     *,
     p: float | None = None,
     alpha: float | None = None,
@@ -548,15 +548,17 @@ def interpolation_error(
 
     gamma = d p / (d + (2 - m) p) (:func:`exponent`) minimises the interpolation error of P1 / Q1
     elements in the chosen norm for a given number of cells (the derivation is in the module's
-    notes). The default, the H1 seminorm, is the error a finite-element solution of a
-    second-order elliptic problem with linear elements is bounded by (Cea's lemma: the energy
-    error is at most a constant times the best approximation, which the interpolant bounds).
+    notes). The default is L2 (gamma = 2/3 in 2-D): on the Poisson problem of
+    ``examples/fem_adapt.py`` (a circular tanh layer, K = 100, N = 65, Q1 and P1) its meshes gave
+    L2 errors 5.6-6.1x smaller than uniform and H1-seminorm errors as small as the H1 monitor's
+    (gamma = 1), whose meshes gave 4.5-4.9x in L2; "H1" is the choice when the energy norm
+    (Cea's lemma's) alone matters.
 
     Parameters
     ----------
     u : callable or array_like
         As in :func:`arc_length`.
-    norm : {"H1", "L2", "Linf", "Lp"}
+    norm : {"L2", "H1", "Linf", "Lp"}
         The error norm (with ``p`` for "Lp").
     alpha : float or None
         The intensity; None (default) chooses it so that ``fraction`` of the nodes go where the

@@ -16,7 +16,8 @@ void gauss_seidel(const Stencil<D, T>& A, const double* inv_diag, const double* 
 
 /// The same sweep with coefficients in bfloat16 and the diagonal given apart (`centre`, in
 /// float): the multigrid preconditioner's smoother (multigrid.hpp), where `centre` absorbs the
-/// rounding of the other coefficients so that every row sums as the exact operator's does.
+/// rounding of the other coefficients so that every row sums as the exact operator's does. It
+/// divides by `centre` (inv_diag is unused and may be null): one array fewer to stream per sweep.
 template <int D>
 void gauss_seidel(const Stencil<D, bfloat16>& A, const float* centre, const double* inv_diag, const double* b,
                   double* x, bool reverse);
