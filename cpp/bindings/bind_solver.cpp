@@ -57,6 +57,13 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
                 if (!callback.is_none()) callback(level, nlevels, it, res);
             };
+            // Ctrl-C is looked for before every Newton step and every FGMRES iteration (one
+            // multigrid cycle: about 0.1 s at 129^3), not only between Newton steps
+            NewtonOptions opt_polled = opt;
+            opt_polled.krylov.poll = [] {
+                py::gil_scoped_acquire gil;
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            };
             if (phi0) {
                 const otmesh::Vector start = otmesh_bind::unknowns_of(Layout<D>(g), *phi0, "phi0");
                 std::vector<otmesh::Vector> coarse;
@@ -66,11 +73,11 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
                         coarse.emplace_back(c.data(), c.data() + c.size());
                     }
                 py::gil_scoped_release release;
-                return solve_monge_ampere<D>(g, *rho, start, opt, cb, coarse_phi0 ? &coarse : nullptr,
+                return solve_monge_ampere<D>(g, *rho, start, opt_polled, cb, coarse_phi0 ? &coarse : nullptr,
                                              coarse_residual0 ? &*coarse_residual0 : nullptr);
             }
             py::gil_scoped_release release;
-            return solve_monge_ampere<D>(g, *rho, opt, cb);
+            return solve_monge_ampere<D>(g, *rho, opt_polled, cb);
         },
         py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
         py::arg("phi0") = py::none(), py::arg("coarse_phi0") = py::none(), py::arg("coarse_residual0") = py::none(),

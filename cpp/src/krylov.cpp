@@ -122,6 +122,7 @@ KrylovResult fgmres(const LinearOperator& A, const LinearOperator& M, const Vect
         g[0] = beta;
         int k = 0;
         for (; k < m && res.iterations < opt.max_iterations; ++k) {
+            if (opt.poll) opt.poll();
             if (int(Z.size()) <= k) Z.emplace_back(n);
             M(V[std::size_t(k)].data(), Z[std::size_t(k)].data());
             A(Z[std::size_t(k)].data(), w.data());

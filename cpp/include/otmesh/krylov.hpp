@@ -13,6 +13,10 @@ namespace otmesh {
 struct KrylovOptions {
     int restart = 30;          ///< Krylov vectors kept before a restart.
     int max_iterations = 300;  ///< total iterations (preconditioner applications) allowed.
+    /// Called before every iteration, outside any parallel region; it may throw to abandon the
+    /// solve (the Python binding checks for Ctrl-C here, so a large solve stops within one
+    /// multigrid cycle of it).
+    std::function<void()> poll;
 };
 
 struct KrylovResult {
