@@ -1,6 +1,8 @@
 """Saving and loading results: ``.npz`` (plain arrays, no pickles) and, through meshio (the
 optional extra ``pip install "otmesh[io]"``), any mesh format meshio writes (VTU, XDMF, Gmsh, ...):
-quadrilaterals or triangles in 2-D, hexahedra or tetrahedra in 3-D, with point data."""
+quadrilaterals or triangles in 2-D, hexahedra or tetrahedra in 3-D, with point data and the
+boundary facets tagged by side; and :func:`adapt`, which moves any meshio mesh of the box through
+an otmesh mesh's map."""
 
 from __future__ import annotations
 
