@@ -22,12 +22,18 @@ def test_keyboard_interrupt_is_prompt():
         os.kill(os.getpid(), signal.SIGINT)
 
     otmesh.solve(rho, n=97, domain=box)  # the first solve of a size also faults in its memory
-    timer = threading.Timer(1.0, interrupt)
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        otmesh.solve(rho, n=97, domain=box)  # about 2 s of work on this machine
-    latency = time.perf_counter() - sent["t"]
-    timer.join()
+    # Python's own Ctrl-C handler (a process started in the background of a non-interactive
+    # shell, as CI's may be, inherits SIGINT ignored, and Python then installs none)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        timer = threading.Timer(0.5, interrupt)
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            otmesh.solve(rho, n=97, domain=box)  # about 2 s of work on this machine
+        latency = time.perf_counter() - sent["t"]
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     # one FGMRES iteration at 97^3 is about 0.05 s and a Newton state evaluation 0.04 s; a
     # multigrid setup, the longest stretch without a poll, about 0.1 s (measured at 129^3 after
     # a warm-up: 0.003-0.31 s over eight interrupt times; before, polled between Newton steps
