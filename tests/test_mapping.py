@@ -119,10 +119,28 @@ def test_adapt_moves_an_unstructured_triangulation(ring2):
     assert (area > 0).all()  # every triangle kept valid (adapt checks, this restates it)
     # the map sends the box onto itself: the moved triangles still tile it
     assert abs(0.5 * area.sum() - 1.0) < 1e-12
-    # and the triangles follow the density: those on the ring are smaller
+    # and the triangles follow the density: those on the ring are smaller (rho is 11 on the ring
+    # and about 1 beyond r = 0.4, so equidistribution makes them several times smaller; half is
+    # a loose bound that a map ignoring rho would fail)
     c = P.mean(axis=1)
     r = np.hypot(c[:, 0], c[:, 1])
     assert np.median(area[np.abs(r - 0.25) < 0.02]) < 0.5 * np.median(area[r > 0.4])
+
+
+def test_adapt_moves_a_tetrahedral_mesh_in_3d(ring3):
+    # the same code path in 3-D: a tetrahedral mesh of the cube (Kuhn, 6 per cube) moved through
+    # a 3-D ring mesh stays valid and still tiles the cube (the map sends the box onto itself)
+    tet = otmesh.io.to_meshio(otmesh.uniform_mesh(9, ring3.domain), "tetra", with_data=False)
+    moved = otmesh.io.adapt(tet, ring3)
+    P = moved.points[moved.cells[0].data]
+    vol = np.linalg.det(P[:, 1:] - P[:, :1]) / 6
+    assert (vol > 0).all()
+    assert abs(vol.sum() - 1.0) < 1e-12
+    # the boundary triangles stay on their faces: Neumann sides map onto themselves
+    tags = moved.cell_data["otmesh:boundary"][1]
+    F = moved.points[moved.cells[1].data]
+    left = F[tags == 1]
+    assert np.abs(left[..., 0] + 0.5).max() < 1e-14
 
 
 def test_adapt_refuses_meshes_that_do_not_fit(ring2):

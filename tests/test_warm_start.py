@@ -32,16 +32,13 @@ def test_warm_start_gives_the_cold_mesh():
 def test_warm_start_from_a_far_mesh_falls_back():
     solver = otmesh.MongeAmpereSolver(n=65, domain=BOX)
     far = otmesh.solve(otmesh.densities.ring(20, 100, 0.1, centre=(0.3, 0.3)), n=65, domain=BOX)
-    # a phi0 of a ring elsewhere: Newton from it does not converge in 12 steps (measured: it
-    # stalls in the line search), and the cold solve's mesh comes back, saying so
+    # a phi0 of a ring elsewhere: Newton from it uses up its 12 steps (measured: "ended
+    # max_iterations in 12 Newton steps"), and the cold solve's mesh comes back, saying so
     out = solver.solve(otmesh.densities.ring(20, 100, 0.1, centre=(-0.3, -0.3)), phi0=far.phi)
     cold = otmesh.solve(otmesh.densities.ring(20, 100, 0.1, centre=(-0.3, -0.3)), n=65, domain=BOX)
-    assert out.converged
-    if out.report.warm_started:
-        assert max(np.abs(a - b).max() for a, b in zip(out.nodes, cold.nodes)) < 1e-9
-    else:
-        assert "after a warm start from phi0" in out.message
-        assert np.array_equal(out.x, cold.x)
+    assert out.converged and not out.report.warm_started
+    assert "after a warm start from phi0 that ended" in out.message
+    assert np.array_equal(out.x, cold.x)  # the same deterministic cold solve
 
 
 def test_same_density_is_converged_at_once():

@@ -33,31 +33,40 @@ def _points(points, dim: int, name: str) -> np.ndarray:
     return p
 
 
-def _wrap_or_check(mesh, p: np.ndarray, outside: str, name: str):
-    """Points brought into the box: periodic axes wrapped (returning the period shifts to add to
-    the image), the others checked (``outside="raise"``) or clipped (``"clip"``)."""
+def _check_outside(mesh, p: np.ndarray, outside: str, name: str) -> None:
+    """Refuse (``outside="raise"``) points beyond 1e-12 of the box's width on a non-periodic
+    axis; ``"clip"`` lets :func:`_into_box` move them onto its boundary."""
     if outside not in ("raise", "clip"):
         raise ValueError(f'outside must be "raise" or "clip", got {outside!r}')
-    p = p.copy()
-    shift = np.zeros_like(p)
+    if outside == "clip":
+        return
     for a, ((lo, hi), bc) in enumerate(zip(mesh.domain, mesh.bc)):
-        width = hi - lo
         if bc == "periodic":
-            k = np.floor((p[:, a] - lo) / width)
-            p[:, a] -= k * width
-            shift[:, a] = k * width
             continue
-        tol = 1e-12 * max(width, abs(lo), abs(hi))
+        tol = 1e-12 * max(hi - lo, abs(lo), abs(hi))
         out = (p[:, a] < lo - tol) | (p[:, a] > hi + tol)
-        if out.any() and outside == "raise":
+        if out.any():
             first = int(np.flatnonzero(out)[0])
             raise ValueError(
                 f"{name}: {int(out.sum())} of {p.shape[0]} points lie outside the box in "
                 f"{_checks.AXIS_NAMES[a]} ({lo:g}, {hi:g}), the first {tuple(float(v) for v in p[first])}; "
                 'pass outside="clip" to move them onto its boundary'
             )
-        np.clip(p[:, a], lo, hi, out=p[:, a])
-    return p, shift
+
+
+def _into_box(mesh, p: np.ndarray):
+    """The points in the box: periodic axes wrapped by whole periods (returned as ``shift``,
+    what the map's image moves by), the other axes clipped."""
+    q = p.copy()
+    shift = np.zeros_like(q)
+    for a, ((lo, hi), bc) in enumerate(zip(mesh.domain, mesh.bc)):
+        if bc == "periodic":
+            k = np.floor((q[:, a] - lo) / (hi - lo))
+            q[:, a] -= k * (hi - lo)
+            shift[:, a] = k * (hi - lo)
+        else:
+            np.clip(q[:, a], lo, hi, out=q[:, a])
+    return q, shift
 
 
 def _cell_coordinates(mesh, p: np.ndarray):
@@ -100,15 +109,7 @@ def _evaluate(fields, shape, domain, idx: np.ndarray, loc: np.ndarray, jacobian:
 
 def _map_at(mesh, xi: np.ndarray, jacobian: bool):
     """x(xi) (and dx/dxi) for xi inside the box on non-periodic axes, anywhere on periodic ones."""
-    q = xi.copy()
-    shift = np.zeros_like(q)
-    for a, ((lo, hi), bc) in enumerate(zip(mesh.domain, mesh.bc)):
-        if bc == "periodic":
-            k = np.floor((q[:, a] - lo) / (hi - lo))
-            q[:, a] -= k * (hi - lo)
-            shift[:, a] = k * (hi - lo)
-        else:
-            np.clip(q[:, a], lo, hi, out=q[:, a])
+    q, shift = _into_box(mesh, xi)
     idx, loc = _cell_coordinates(mesh, q)
     x, J = _evaluate(mesh.nodes, mesh.shape, mesh.domain, idx, loc, jacobian)
     return x + shift, J
@@ -143,10 +144,8 @@ def forward(mesh, points, *, outside: str = "raise") -> np.ndarray:
     True
     """
     p = _points(points, mesh.dim, "points")
-    p, shift = _wrap_or_check(mesh, p, outside, "points")
-    idx, loc = _cell_coordinates(mesh, p)
-    x, _ = _evaluate(mesh.nodes, mesh.shape, mesh.domain, idx, loc, False)
-    return x + shift
+    _check_outside(mesh, p, outside, "points")
+    return _map_at(mesh, p, False)[0]
 
 
 def inverse(mesh, points, *, outside: str = "raise", tol: float = 1e-12, max_iterations: int = 100) -> np.ndarray:
@@ -184,7 +183,8 @@ def inverse(mesh, points, *, outside: str = "raise", tol: float = 1e-12, max_ite
     True
     """
     p = _points(points, mesh.dim, "points")
-    p, shift = _wrap_or_check(mesh, p, outside, "points")
+    _check_outside(mesh, p, outside, "points")
+    p, shift = _into_box(mesh, p)
     periodic = np.array([bc == "periodic" for bc in mesh.bc])
     lo = np.array([b[0] for b in mesh.domain])
     hi = np.array([b[1] for b in mesh.domain])
@@ -249,11 +249,7 @@ def field_at(mesh, values, xi) -> np.ndarray:
     v = np.asarray(values, dtype=np.float64)
     if v.shape != tuple(mesh.shape):
         raise ValueError(f"values must have the mesh's shape {tuple(mesh.shape)}, got {v.shape}")
-    q = _points(xi, mesh.dim, "xi").copy()
-    for a, ((lo, hi), bc) in enumerate(zip(mesh.domain, mesh.bc)):
-        if bc == "periodic":
-            q[:, a] -= np.floor((q[:, a] - lo) / (hi - lo)) * (hi - lo)
-        np.clip(q[:, a], lo, hi, out=q[:, a])
+    q, _ = _into_box(mesh, _points(xi, mesh.dim, "xi"))  # a field repeats without a shift
     idx, loc = _cell_coordinates(mesh, q)
     out, _ = _evaluate((v,), mesh.shape, mesh.domain, idx, loc, False)
     return out[:, 0]

@@ -177,7 +177,10 @@ def _diff2(f: np.ndarray, axis: int, h: float, periodic: bool) -> np.ndarray:
         d = (np.roll(core, -1, axis=axis) - 2 * core + np.roll(core, 1, axis=axis)) / (h * h)
         return np.concatenate([d, np.take(d, [0], axis=axis)], axis=axis)
     out = np.empty_like(f)
-    take = lambda i: np.take(f, i, axis=axis)
+
+    def take(i):
+        return np.take(f, i, axis=axis)
+
     inner = (
         np.take(f, np.arange(2, n), axis=axis)
         - 2 * np.take(f, np.arange(1, n - 1), axis=axis)
@@ -237,10 +240,11 @@ def recover(u, mesh) -> tuple[np.ndarray, np.ndarray]:
         X[i] - (np.asarray(mesh.axes[i]).reshape([-1 if b == i else 1 for b in range(d)]) if per[i] else 0.0)
         for i in range(d)
     ]
+    dX = [[_diff(Xp[i], a, h[a], per[a]) for a in range(d)] for i in range(d)]  # dx_i / dxi_a
     J = np.empty(mesh.shape + (d, d))
     for i in range(d):
         for a in range(d):
-            J[..., i, a] = _diff(Xp[i], a, h[a], per[a]) + (1.0 if (per[i] and i == a) else 0.0)
+            J[..., i, a] = dX[i][a] + (1.0 if (per[i] and i == a) else 0.0)
     Jinv = np.linalg.inv(J)
     ua = np.stack(du, axis=-1)
     grad = np.einsum("...ai,...a->...i", Jinv, ua)
@@ -250,10 +254,9 @@ def recover(u, mesh) -> tuple[np.ndarray, np.ndarray]:
         for b in range(d):
             uab[..., a, b] = _diff2(v, a, h[a], per[a]) if a == b else _diff(du[a], b, h[b], per[b])
     for i in range(d):
-        dx = [_diff(Xp[i], a, h[a], per[a]) for a in range(d)]
         for a in range(d):
             for b in range(d):
-                xab[i][..., a, b] = _diff2(Xp[i], a, h[a], per[a]) if a == b else _diff(dx[a], b, h[b], per[b])
+                xab[i][..., a, b] = _diff2(Xp[i], a, h[a], per[a]) if a == b else _diff(dX[i][a], b, h[b], per[b])
     inner = uab - np.einsum("...i,i...ab->...ab", grad, xab)
     inner = 0.5 * (inner + np.swapaxes(inner, -1, -2))
     hess = np.einsum("...ai,...ab,...bj->...ij", Jinv, inner, Jinv)
@@ -416,7 +419,9 @@ def _build(
     g, H = recover(v, mesh)
     s = strength_of(g, H)
     if smoothing:
-        grid = mesh._grid
+        from .solver import make_grid
+
+        grid = mesh._grid if mesh._grid is not None else make_grid(mesh.shape, mesh.domain, mesh.bc)[0]
         s = _core.smooth_nodes(grid, np.ascontiguousarray(s), int(smoothing))
     if alpha is None:
         # quadrature weights: the physical measure of the nodes' dual cells (trapezoid on the mesh)

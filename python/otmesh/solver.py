@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import os
 import time
 from typing import Callable
@@ -388,17 +389,8 @@ class MongeAmpereSolver:
     def __init__(self, n=61, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", *, warm: bool = True, **options):
         for name in options:
             _checks.choice(name, "solver option", list(self._OPTIONS))
-        o = dict(
-            rtol=1e-10,
-            max_iterations=200,
-            nested=True,
-            coarsest=32,
-            nested_ratio=None,
-            coarse_rtol=1e-4,
-            continuation=True,
-            multigrid=None,
-            krylov=None,
-        )
+        # solve's own defaults, so the two forms cannot drift apart
+        o = {k: p.default for k, p in inspect.signature(solve).parameters.items() if k in self._OPTIONS}
         o.update(options)
         self._grid, self.domain, self.bc = make_grid(n, domain, bc)
         self._opt = _options(
