@@ -130,6 +130,52 @@ def test_smooth_advection_converges_at_second_order_on_uniform_meshes():
     assert np.all(orders >= 1.7), orders
 
 
+def test_smooth_advection_converges_at_second_order_on_a_moving_mesh():
+    # the same bump advected on a mesh that moves faster than the flow (node speeds up to ~2,
+    # phase 40 t): remap to the new mesh, then the PDE step on it. The remap's swept-area fluxes
+    # use the same limited linear reconstruction, so the moving mesh keeps second order
+    # (measured 2.26, 2.43; asserted >= 1.8)
+    bump = lambda x, y: np.exp(-((x - 0.35) ** 2 + (y - 0.4) ** 2) / 0.01)
+    errors = []
+    for n in (32, 64, 128):
+        law = ConservationLaw(n, "linear", 0.0, a=0.5, b=0.25)
+        law.set_mesh(*_moved_mesh(n, 0.05, 0.0))
+        law.u = cell_averages(bump, law.x, law.y, q=4)
+        t = 0.0
+        while t < 0.2 - 1e-14:
+            dt = min(law.max_dt(), 0.2 - t)
+            law.remap(*_moved_mesh(n, 0.05, 40 * (t + dt)))
+            dt = min(dt, law.max_dt())  # the bound on the new mesh
+            law.step(dt)
+            t += dt
+        exact = cell_averages(lambda x, y: bump(x - 0.1, y - 0.05), law.x, law.y, q=4)
+        errors.append(np.sum(np.abs(law.u - exact) * law.areas))
+    orders = observed_orders(errors)
+    print("moving-mesh smooth advection L1 errors", errors, "orders", orders)
+    assert np.all(orders >= 1.8), orders
+
+
+def test_reference_averages_are_exact_for_linear_data_inside():
+    # the reference's bilinear interpolant reproduces a linear u exactly (away from the half cell
+    # at the walls, where it is held constant), and the midpoint rule is exact for a linear
+    # integrand in a parallelogram (constant Jacobian): averages over sheared cells are exact
+    n = 64
+    law = ConservationLaw(n, "linear", 0.0)
+    lin = lambda x, y: x + 2 * y
+    ref = bl.BLResult(law.x, law.y, cell_averages(lin, law.x, law.y, q=2), 0.0, False, n)
+    xi, eta = np.meshgrid(np.linspace(0, 1, 25), np.linspace(0, 1, 25), indexing="ij")
+    X, Y = 0.1 + 0.75 * xi + 0.05 * eta, 0.1 + 0.8 * eta
+    cx = 0.25 * (X[:-1, :-1] + X[1:, :-1] + X[1:, 1:] + X[:-1, 1:])  # parallelograms: centroids
+    cy = 0.25 * (Y[:-1, :-1] + Y[1:, :-1] + Y[1:, 1:] + Y[:-1, 1:])
+    res = bl.BLResult(X, Y, lin(cx, cy), 0.0, True, 24)
+    assert np.max(np.abs(bl.reference_averages(res, ref) - res.u)) < 1e-13
+    assert bl.l1_error(ref, ref) < 1e-15  # a run against itself
+    with pytest.raises(ValueError, match="uniform-mesh run"):
+        bl.reference_averages(ref, res)
+    with pytest.raises(ValueError, match="kind must be"):
+        bl.l1_error(res, ref, kind="max")
+
+
 def test_step_bound_is_enforced():
     law = ConservationLaw(16, "buckley_leverett", bl.MU)
     law.u = cell_averages(bl.initial_condition, law.x, law.y)
@@ -172,11 +218,18 @@ def test_bl_adaptive_run_conserves_stays_in_range_and_beats_uniform(bl_ref):
 def test_bl_bad_input():
     with pytest.raises(ValueError, match=r"u must have shape \(10, 10\)"):
         bl.run(10, 0.01, u0=np.zeros((3, 3)))
-    with pytest.raises(MovingMeshError, match=r"rho must be finite and > 0") as e:
+    with pytest.raises(ValueError, match=r"monitor of the initial data .* must be finite and > 0"):
         bl.run(10, 0.05, monitor=lambda ux, uy: np.where(ux > 1e9, 1.0, -1.0))
+    # a monitor that turns bad later: the PMA step refuses it, with the last good state
+    with pytest.raises(MovingMeshError, match=r"rho must be finite and > 0") as e:
+        bl.run(10, 0.05, monitor=lambda ux, uy: np.where(np.abs(ux) > 1e-3, 1.0, -1.0), u0=np.zeros((10, 10)))
     assert isinstance(e.value.state, bl.BLResult) and e.value.state.t == 0.0  # last good state
     with pytest.raises(ValueError, match="n must be an integer >= 4"):
         bl.run(2, 0.1)
+    with pytest.raises(ValueError, match="max_compression must be > 1"):
+        bl.run(10, 0.1, max_compression=0.5)
+    with pytest.raises(ValueError, match="mesh_every must be an integer >= 1"):
+        bl.run(10, 0.1, mesh_every=0)
 
 
 def test_cli_bl(tmp_path):

@@ -5,10 +5,16 @@
     u = 1 in the disc of radius sqrt(1/18) about (1/2, 1/2), 0 outside
 
 (the classic problem on [-1.5, 1.5]^2 with diffusion 0.01, rescaled to the unit square). The
-adaptive run alternates a PMA step of the mesh (arc-length monitor sqrt(1 + |grad u|^2), smoothed)
-with the conservative remap of u and a PDE step on the new mesh; ``adaptive=False`` keeps the
-uniform mesh (the baseline). The initial mesh is the Monge-Ampere mesh (:func:`otmesh.solve`) of
-the monitor of the initial disc smoothed over two cells.
+adaptive run moves the mesh by PMA once every ``mesh_every`` PDE steps (monitor: the arc-length
+monitor sqrt(1 + alpha |grad u|^2) under a smooth ceiling, smoothed), remaps u conservatively onto
+the new mesh and takes the PDE steps on it; ``adaptive=False`` keeps the uniform mesh (the
+baseline). The initial mesh is the Monge-Ampere mesh (:func:`otmesh.solve`) of the monitor of the
+initial disc smoothed over two cells. :data:`PAPER` holds section 5.2's own settings.
+
+The explicit step is bounded by the thinnest cell, so the monitor's ceiling decides the cost: the
+paper's monitor (alpha = 1, no ceiling) makes cells ~1e-4 wide and ~5000 steps for t = 0.4 at
+n = 80; the default ceiling 6 makes ~500. Errors are measured by :func:`l1_error` against a
+finer uniform run (``bench/bl_reference.py``, ``bench/bench_bl.py``).
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -25,10 +31,22 @@ from .conservation import ConservationLaw, cell_averages
 from .errors import MovingMeshError
 from .moving import PMA, arc_length_monitor
 
-__all__ = ["BLResult", "initial_condition", "run", "l1_error"]
+__all__ = [
+    "PAPER",
+    "BLResult",
+    "ceiling",
+    "initial_condition",
+    "run",
+    "l1_error",
+    "reference_averages",
+    "reference_function",
+]
 
 MU = 1.1e-3
 R0 = math.sqrt(1.0 / 18.0)
+#: The settings of section 5.2 (Fig. blmesh): the arc-length monitor with alpha = 1 and no ceiling,
+#: PMA relaxation time 1, the mesh moved before every PDE step.
+PAPER: dict[str, Any] = {"alpha": 1.0, "max_compression": math.inf, "eps": 1.0, "mesh_every": 1}
 
 
 def initial_condition(x, y):
@@ -91,17 +109,39 @@ class BLResult:
         return p if p.endswith(".npz") else p + ".npz"
 
 
-def _initial_mesh(n: int):
+def ceiling(rho, top: float, sharpness: float = 4.0) -> np.ndarray:
+    """A smooth ceiling of a monitor: rho / (1 + (rho / top)^p)^(1/p), p = ``sharpness``.
+
+    About rho where rho << top, about top where rho >> top, never above top, and smooth (a hard
+    min(rho, top) has a kink that stalls Newton's method in the initial Monge-Ampere solve).
+
+    Examples
+    --------
+    >>> [round(float(ceiling(r, 6.0)), 4) for r in (1.0, 6.0, 1e6)]
+    [0.9998, 5.0454, 6.0]
+    """
+    r = np.asarray(rho, dtype=np.float64)
+    if top == math.inf:
+        return r
+    return r / (1.0 + (r / top) ** sharpness) ** (1.0 / sharpness)
+
+
+def _initial_mesh(n: int, monitor: Callable):
+    """The Monge-Ampere mesh of the run's monitor of the initial disc, its edge smoothed over two
+    cells (u = (1 - tanh((r - R0) / d)) / 2, d = 2 / n)."""
     from . import densities
     from .solver import solve
 
-    d = 2.0 / n  # the initial disc's edge smoothed over two cells
+    d = 2.0 / n
 
     def rho0(x, y):
-        r = np.hypot(x - 0.5, y - 0.5)
-        return np.sqrt(1.0 + (0.5 / d / np.cosh((r - R0) / d) ** 2) ** 2)
+        dx, dy = x - 0.5, y - 0.5
+        r = np.maximum(np.hypot(dx, dy), 1e-300)
+        g = -0.5 / d / np.cosh((r - R0) / d) ** 2  # du/dr
+        return monitor(g * dx / r, g * dy / r)
 
-    return solve(densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann")
+    # a starting mesh: 1e-8 is plenty (PMA takes over from it)
+    return solve(densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", rtol=1e-8)
 
 
 def run(
@@ -110,11 +150,13 @@ def run(
     adaptive: bool = True,
     *,
     mu: float = MU,
-    eps: float = 1.0,
+    eps: float = 0.1,
     gamma: float = 0.1,
     smoothing: int = 8,
     cfl: float = 0.9,
-    alpha: float = 1.0,
+    alpha: float = 0.1,
+    max_compression: float = 6.0,
+    mesh_every: int = 4,
     u0=None,
     monitor: Callable | None = None,
     snapshot_times=(),
@@ -133,17 +175,24 @@ def run(
         Move the mesh by PMA (True) or keep it uniform.
     mu : float
         Diffusion (1.1e-3).
-    eps, gamma, smoothing : PMA parameters (see :class:`otmesh.moving.PMA`); 8 passes of the
-        monitor filter (measured at n = 80, t = 0.4: 2, 4, 8, 16 passes give L1 errors 2.24e-3,
-        2.01e-3, 1.92e-3, 2.00e-3 in 19.9, 18.0, 15.4, 11.9 s).
+    eps, gamma, smoothing : PMA parameters (see :class:`otmesh.moving.PMA`): relaxation time
+        0.1 (the paper's 1 lets the mesh lag the front), velocity smoothing, 8 passes of the
+        monitor filter.
     cfl : float
         Fraction of the scheme's monotone step bound.
-    alpha : float
-        The monitor is sqrt(1 + alpha |grad u|^2); the paper's alpha = 1 puts about a third of the
-        cells into the front (smaller alpha: fewer, and larger time steps).
+    alpha, max_compression : float
+        The monitor is sqrt(1 + alpha |grad u|^2) under the smooth ceiling ``max_compression``
+        (:func:`ceiling`): the arc-length monitor bounded so that no cell is asked to be more
+        than ``max_compression`` times smaller (in area) than where u is flat. The ceiling
+        bounds the explicit step (the paper's monitor, alpha = 1 with no ceiling, makes cells
+        ~1e-4 wide and takes ~5000 steps; ``bench/bench_bl.py`` measures the trade-off).
+    mesh_every : int
+        Move the mesh (monitor, PMA step, remap) once every ``mesh_every`` PDE steps, by the
+        whole interval at once.
     u0 : callable or array (n, n), optional
         Initial data: a function of (x, y) averaged over the cells, or cell averages on the initial
-        mesh. Default: the disc of section 5.2.
+        mesh (for these the initial mesh is uniform). Default: the disc of section 5.2, whose
+        initial mesh is the Monge-Ampere mesh of the monitor of the disc smoothed over two cells.
     monitor : callable, optional
         rho = monitor(ux, uy) from grad u at the nodes; default the arc-length monitor.
     snapshot_times : sequence of float
@@ -165,10 +214,20 @@ def run(
     timings = {"initial_mesh": 0.0, "monitor": 0.0, "pma": 0.0, "remap": 0.0, "pde": 0.0}
     t_start = time.perf_counter()
     fv = ConservationLaw(n, "buckley_leverett", mu, cfl=cfl)
+    al = _checks.positive(alpha, "alpha")
+    cap = float(max_compression)
+    if not cap > 1.0:
+        raise ValueError(f"max_compression must be > 1 (or inf), got {max_compression!r}")
+    if isinstance(mesh_every, bool) or not isinstance(mesh_every, (int, np.integer)) or mesh_every < 1:
+        raise ValueError(f"mesh_every must be an integer >= 1, got {mesh_every!r}")
+    mon = monitor or (lambda ux, uy: ceiling(arc_length_monitor(ux, uy, al), cap))
     pma = None
     if adaptive:
         a = time.perf_counter()
-        m0 = _initial_mesh(n)
+        try:  # the disc's own initial mesh; other initial data start on the uniform mesh
+            m0 = None if u0 is not None else _initial_mesh(n, mon)
+        except ValueError as e:
+            raise ValueError(f"the monitor of the initial data (for the initial mesh): {e}") from None
         pma = PMA(n + 1, ((0.0, 1.0), (0.0, 1.0)), "neumann", eps=eps, gamma=gamma, smoothing=smoothing, start=m0)
         fv.set_mesh(pma.x, pma.y)
         timings["initial_mesh"] = time.perf_counter() - a
@@ -176,8 +235,6 @@ def run(
         fv.u = cell_averages(initial_condition if u0 is None else u0, fv.x, fv.y)
     else:
         fv.u = u0  # validated: shape (n, n), finite
-    al = _checks.positive(alpha, "alpha")
-    mon = monitor or (lambda ux, uy: arc_length_monitor(ux, uy, al))
     res = BLResult(
         fv.x,
         fv.y,
@@ -215,7 +272,8 @@ def run(
         target = min(T, snaps[0]) if snaps else T
         # the bound after the last move predicts this one (meshes compress gradually); the PDE
         # substeps below take care of any shortfall
-        dt = min(fv.max_dt() if predicted == np.inf else 0.97 * predicted, target - t)
+        bound = fv.max_dt() if predicted == np.inf else 0.97 * predicted
+        dt = min(bound * (mesh_every if pma is not None else 1), target - t)
         if pma is not None:
             a = time.perf_counter()
             ux, uy = fv.node_gradient()
@@ -266,9 +324,86 @@ def run(
     return finish()
 
 
-def l1_error(result: BLResult, reference: BLResult) -> float:
-    """The L1 difference of two runs' piecewise-constant solutions over [0, 1]^2, sampled at the
-    reference's cell centroids (point location in the result's quadrilateral mesh, exact)."""
+def _is_uniform_grid(x: np.ndarray, y: np.ndarray) -> bool:
+    gx = np.linspace(x[0, 0], x[-1, 0], x.shape[0])
+    gy = np.linspace(y[0, 0], y[0, -1], y.shape[1])
+    return bool(np.allclose(x, gx[:, None], rtol=0, atol=1e-12) and np.allclose(y, gy[None, :], rtol=0, atol=1e-12))
+
+
+def reference_function(reference: BLResult) -> Callable:
+    """The bilinear interpolant of a uniform-grid run's cell averages (at the cell centres; the
+    values of the edge cells held to the walls): a second-order accurate u(x, y) of the reference.
+    """
+    if not _is_uniform_grid(reference.x, reference.y):
+        raise ValueError("the reference must be a uniform-mesh run (adaptive=False)")
+    u = np.asarray(reference.u, dtype=np.float64)
+    nx, ny = u.shape
+    x0, x1, y0, y1 = reference.x[0, 0], reference.x[-1, 0], reference.y[0, 0], reference.y[0, -1]
+    hx, hy = (x1 - x0) / nx, (y1 - y0) / ny
+
+    def f(x, y):
+        s = np.clip((np.asarray(x) - x0) / hx - 0.5, 0.0, nx - 1.0)
+        t = np.clip((np.asarray(y) - y0) / hy - 0.5, 0.0, ny - 1.0)
+        i = np.minimum(s.astype(np.int64), nx - 2)
+        j = np.minimum(t.astype(np.int64), ny - 2)
+        a, b = s - i, t - j
+        return (1 - a) * ((1 - b) * u[i, j] + b * u[i, j + 1]) + a * ((1 - b) * u[i + 1, j] + b * u[i + 1, j + 1])
+
+    return f
+
+
+def reference_averages(result: BLResult, reference: BLResult) -> np.ndarray:
+    """The reference's averages over the result's cells: exact block averages when the result is a
+    uniform grid nested in the reference's, otherwise q x q midpoint quadrature in each cell of the
+    reference's bilinear interpolant (:func:`reference_function`), q chosen so the points are at
+    most one reference cell apart in the largest cell."""
+    f = reference_function(reference)
+    x, y = result.x, result.y
+    (nr, mr), (n, m) = np.shape(reference.u), (x.shape[0] - 1, x.shape[1] - 1)
+    if (
+        _is_uniform_grid(x, y)
+        and nr % n == 0
+        and mr % m == 0
+        and np.allclose(
+            [x[0, 0], x[-1, 0], y[0, 0], y[0, -1]],
+            [reference.x[0, 0], reference.x[-1, 0], reference.y[0, 0], reference.y[0, -1]],
+            rtol=0,
+            atol=1e-12,
+        )
+    ):  # a uniform grid nested in the reference's: the exact block averages
+        return np.asarray(reference.u, dtype=np.float64).reshape(n, nr // n, m, mr // m).mean(axis=(1, 3))
+    h_ref = min(np.diff(reference.x[:, 0]).min(), np.diff(reference.y[0, :]).min())
+    edge = max(
+        float(np.hypot(np.diff(x, axis=0), np.diff(y, axis=0)).max()),
+        float(np.hypot(np.diff(x, axis=1), np.diff(y, axis=1)).max()),
+    )
+    q = int(min(32, max(2, np.ceil(edge / h_ref))))
+    return cell_averages(f, x, y, q=q)
+
+
+def l1_error(result: BLResult, reference: BLResult, kind: str = "average") -> float:
+    """The L1 distance of a run from a reference run over [0, 1]^2.
+
+    Parameters
+    ----------
+    result, reference : BLResult
+        ``reference`` a finer uniform run (for ``kind="average"``).
+    kind : "average" or "sampled"
+        ``"average"`` (default): sum over the result's cells K of |u_K - ref_K| |K|, with ref_K the
+        reference's average over K (:func:`reference_averages`): the error of the scheme's cell
+        averages, the quantity a finite-volume scheme computes. ``"sampled"``: the piecewise
+        constant result against the reference at the reference's cell centroids (exact point
+        location), which adds the first-order error of representing u by constants on the
+        result's cells.
+    """
+    if kind == "average":
+        ref = reference_averages(result, reference)
+        from .analysis import cell_areas
+
+        area = cell_areas((result.x, result.y))
+        return float(np.sum(np.abs(np.asarray(result.u) - ref) * area))
+    if kind != "sampled":
+        raise ValueError(f"kind must be 'average' or 'sampled', got {kind!r}")
     from ._locate import locate_in_quads
 
     xr, yr = reference.x, reference.y

@@ -398,7 +398,8 @@ def build_parser() -> argparse.ArgumentParser:
         "final mesh nodes x, y ((n+1) x (n+1)), cell averages u (n x n) and t to a .npz file.",
         epilog="examples:\n  otmesh bl --n 80 --t-end 0.4 --out bl.npz\n"
         "  otmesh bl --n 80 --t-end 0.4 --out bl.npz --frames frames/\n"
-        "  otmesh bl --n 160 --uniform --out uniform160.npz",
+        "  otmesh bl --n 160 --uniform --out uniform160.npz\n"
+        "  otmesh bl --n 80 --paper --out paper.npz   # section 5.2's monitor and PMA settings",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     bp.add_argument("--n", type=int, default=80, help="cells per axis (default 80)")
@@ -406,11 +407,25 @@ def build_parser() -> argparse.ArgumentParser:
     bp.add_argument("--out", help="save x, y, u, t to this .npz file")
     bp.add_argument("--frames", help="save a picture of the mesh and u at 20 times into this directory")
     bp.add_argument("--uniform", action="store_true", help="keep the mesh uniform (the baseline)")
-    bp.add_argument("--eps", type=float, default=1.0, help="PMA relaxation time scale (default 1)")
+    bp.add_argument("--eps", type=float, default=0.1, help="PMA relaxation time scale (default 0.1)")
     bp.add_argument("--gamma", type=float, default=0.1, help="PMA smoothing of the mesh velocity (default 0.1)")
     bp.add_argument("--smoothing", type=int, default=8, help="passes of the monitor filter (default 8)")
     bp.add_argument(
-        "--alpha", type=float, default=1.0, help="monitor sqrt(1 + alpha |grad u|^2); 1 is the paper's (default)"
+        "--alpha", type=float, default=0.1, help="monitor sqrt(1 + alpha |grad u|^2) under a ceiling (default 0.1)"
+    )
+    bp.add_argument(
+        "--max-compression",
+        type=float,
+        default=6.0,
+        help="ceiling of the monitor: no cell more than this many times smaller than where u is flat (default 6)",
+    )
+    bp.add_argument(
+        "--mesh-every", type=int, default=4, help="move the mesh once every this many PDE steps (default 4)"
+    )
+    bp.add_argument(
+        "--paper",
+        action="store_true",
+        help="the paper's settings instead (alpha 1, no ceiling, eps 1, mesh moved every step: ~5000 steps)",
     )
     bp.add_argument(
         "--progress",
@@ -453,16 +468,20 @@ def _bl(a) -> int:
         except OSError as e:
             raise ValueError(f"--frames {a.frames!r}: cannot create the folder ({e.strerror})") from None
     snaps = [a.t_end * k / 20 for k in range(21)] if a.frames else []
+    settings = (
+        dict(bl.PAPER)
+        if a.paper
+        else {"alpha": a.alpha, "max_compression": a.max_compression, "eps": a.eps, "mesh_every": a.mesh_every}
+    )
     r = bl.run(
         a.n,
         a.t_end,
         adaptive=not a.uniform,
-        eps=a.eps,
         gamma=a.gamma,
         smoothing=a.smoothing,
-        alpha=a.alpha,
         snapshot_times=snaps,
         progress=progress if show else None,
+        **settings,
     )
     if show:
         sys.stderr.write("\n")

@@ -23,22 +23,33 @@ FLUXES = ("buckley_leverett", "burgers", "linear")
 
 def cell_averages(f, x, y, q: int = 8) -> np.ndarray:
     """Averages of f(x, y) over the quadrilateral cells of the nodes (x, y), by q x q midpoint
-    quadrature in each cell's bilinear map (exact for piecewise-constant data up to O(1/q^2))."""
+    quadrature in each cell's bilinear map (exact for piecewise-constant data up to O(1/q^2)).
+
+    f is called once per quadrature point with arrays of the cells' shape.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = np.meshgrid(np.linspace(0, 1, 3), np.linspace(0, 2, 3), indexing="ij")
+    >>> cell_averages(lambda x, y: x * y, x, y, q=2)  # exact for bilinear f
+    array([[0.125, 0.375],
+           [0.375, 1.125]])
+    """
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-    s = (np.arange(q) + 0.5) / q
-    a, b = np.meshgrid(s, s, indexing="ij")
-    P = [(x[:-1, :-1], y[:-1, :-1]), (x[1:, :-1], y[1:, :-1]), (x[1:, 1:], y[1:, 1:]), (x[:-1, 1:], y[:-1, 1:])]
-    E = lambda v: v[..., None, None]
-    wts = [(1 - a) * (1 - b), a * (1 - b), a * b, (1 - a) * b]
-    xs = sum(E(p[0]) * w for p, w in zip(P, wts))
-    ys = sum(E(p[1]) * w for p, w in zip(P, wts))
-    xa = (1 - b) * E(P[1][0] - P[0][0]) + b * E(P[2][0] - P[3][0])
-    xb = (1 - a) * E(P[3][0] - P[0][0]) + a * E(P[2][0] - P[1][0])
-    ya = (1 - b) * E(P[1][1] - P[0][1]) + b * E(P[2][1] - P[3][1])
-    yb = (1 - a) * E(P[3][1] - P[0][1]) + a * E(P[2][1] - P[1][1])
-    w = xa * yb - xb * ya
-    vals = np.asarray(f(xs, ys), dtype=np.float64)
-    return np.ascontiguousarray((vals * w).sum((-1, -2)) / w.sum((-1, -2)))
+    x00, x10, x11, x01 = x[:-1, :-1], x[1:, :-1], x[1:, 1:], x[:-1, 1:]
+    y00, y10, y11, y01 = y[:-1, :-1], y[1:, :-1], y[1:, 1:], y[:-1, 1:]
+    # the bilinear map p(a, b) = p00 + a e + b g + a b k and its Jacobian (e + b k) x (g + a k)
+    ex, gx, kx = x10 - x00, x01 - x00, x11 - x10 - x01 + x00
+    ey, gy, ky = y10 - y00, y01 - y00, y11 - y10 - y01 + y00
+    total = np.zeros(x00.shape)
+    weight = np.zeros(x00.shape)
+    for a in (np.arange(q) + 0.5) / q:
+        for b in (np.arange(q) + 0.5) / q:
+            w = (ex + b * kx) * (gy + a * ky) - (gx + a * kx) * (ey + b * ky)
+            v = np.asarray(f(x00 + a * ex + b * gx + a * b * kx, y00 + a * ey + b * gy + a * b * ky), dtype=np.float64)
+            total += v * w
+            weight += w
+    return np.ascontiguousarray(total / weight)
 
 
 class ConservationLaw:

@@ -461,7 +461,8 @@ class _Cache:
     def bl(self):
         from . import buckley_leverett
 
-        return self._get("bl", lambda: buckley_leverett.run(80, 0.44, True, snapshot_times=(0.4, 0.44)))
+        run = buckley_leverett.run
+        return self._get("bl", lambda: run(80, 0.44, True, snapshot_times=(0.4, 0.44), **buckley_leverett.PAPER))
 
     def sinusoid(self, a1, a2):
         return self._get(("sin", a1, a2), lambda: sinusoid_example(a1, a2, n=60))
