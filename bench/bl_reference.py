@@ -33,8 +33,24 @@ def main(argv=None) -> int:
     p.add_argument("--n", type=int, default=1280)
     p.add_argument("--t-end", type=float, default=0.4)
     p.add_argument("--out", type=Path, default=None, help="cache directory")
+    p.add_argument(
+        "--restrict",
+        nargs=2,
+        metavar=("N", "FILE"),
+        help="instead write the cached reference's block averages on N x N cells (float32) to FILE "
+        "(tests/data/bl_reference_160_t0.4.npz is made this way)",
+    )
     a = p.parse_args(argv)
     path = reference_path(a.n, a.t_end, a.out)
+    if a.restrict:
+        import numpy as np
+
+        m, out = int(a.restrict[0]), Path(a.restrict[1])
+        d = np.load(path)
+        u = d["u"].reshape(m, a.n // m, m, a.n // m).mean(axis=(1, 3))
+        np.savez_compressed(out, u=u.astype(np.float32), t=d["t"], n_reference=np.int64(a.n))
+        print(f"{path} restricted to {m} x {m} -> {out} ({out.stat().st_size / 1024:.0f} KB)")
+        return 0
     path.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     last = [t0]

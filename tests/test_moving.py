@@ -3,6 +3,7 @@ finite volumes (geometric conservation, mass, bounds, convergence) and the Buckl
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -213,6 +214,38 @@ def test_bl_adaptive_run_conserves_stays_in_range_and_beats_uniform(bl_ref):
     e_unif = bl.l1_error(bl.run(40, 0.1, adaptive=False), bl_ref)
     print("t = 0.1, 40 x 40: adaptive L1", e_adapt, "uniform L1", e_unif)
     assert e_adapt < e_unif
+
+
+@pytest.fixture(scope="module")
+def bl_converged():
+    """The converged reference at t = 0.4: the uniform 1280 x 1280 run (bench/bl_reference.py, an
+    estimated 3e-5 from the truth) block-averaged onto 160 x 160 cells, shipped as float32."""
+    d = np.load(Path(__file__).parent / "data" / "bl_reference_160_t0.4.npz")
+    u = d["u"].astype(np.float64)
+    x, y = np.meshgrid(np.linspace(0, 1, u.shape[0] + 1), np.linspace(0, 1, u.shape[1] + 1), indexing="ij")
+    return bl.BLResult(x, y, u, float(d["t"]), False, u.shape[0])
+
+
+def test_bl_adaptive_40_beats_uniform_40_against_the_converged_reference(bl_converged):
+    # t = 0.4, the default monitor (arc-length under the ceiling 6): measured 4.35e-3 against
+    # 7.11e-3 (4.60e-3 against the full 1280 x 1280 reference: the 160 x 160 restriction moves the
+    # adaptive error by 5%); asserted with room: adaptive below 0.8 of uniform
+    a = bl.run(40, 0.4)
+    u = bl.run(40, 0.4, adaptive=False)
+    assert abs(a.mass_error) < 1e-12 and a.min_u >= -1e-12 and a.max_u <= 1 + 1e-12 and a.min_cell_area > 0
+    ea, eu = bl.l1_error(a, bl_converged), bl.l1_error(u, bl_converged)
+    print("t = 0.4, 40 x 40 against the converged reference: adaptive", ea, "uniform", eu)
+    assert ea < 0.8 * eu
+
+
+def test_bl_uniform_runs_converge_to_the_converged_reference(bl_converged):
+    # the errors of the cell averages fall as the front gets resolved: measured 1.51e-2, 7.11e-3,
+    # 2.88e-3 for n = 20, 40, 80 (orders 1.09, 1.30; 1.41, 1.57, 1.83 from 80 to 640 in the
+    # benchmark): at least first order
+    errs = [bl.l1_error(bl.run(n, 0.4, adaptive=False), bl_converged) for n in (20, 40, 80)]
+    orders = observed_orders(errs)
+    print("uniform BL L1 errors at t = 0.4 against the converged reference", errs, "orders", orders)
+    assert np.all(orders >= 1.0), orders
 
 
 def test_bl_bad_input():
