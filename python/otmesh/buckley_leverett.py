@@ -140,8 +140,12 @@ def _initial_mesh(n: int, monitor: Callable):
         g = -0.5 / d / np.cosh((r - R0) / d) ** 2  # du/dr
         return monitor(g * dx / r, g * dy / r)
 
-    # a starting mesh: 1e-8 is plenty (PMA takes over from it)
-    return solve(densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", rtol=1e-8)
+    # a starting mesh: 1e-8 is plenty, and an unconverged but valid last iterate will do (PMA
+    # takes over from it); a solve that ends tangled starts PMA from the uniform mesh
+    m = solve(
+        densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", rtol=1e-8, check=False
+    )
+    return m if m.converged or m.min_cell_area > 0 else None
 
 
 def run(
