@@ -121,10 +121,12 @@ class ConservationLaw:
 
     @property
     def x(self) -> np.ndarray:
+        """Node x-coordinates of the current mesh, shape (n+1, n+1)."""
         return self._core.x
 
     @property
     def y(self) -> np.ndarray:
+        """Node y-coordinates of the current mesh, shape (n+1, n+1)."""
         return self._core.y
 
     @property

@@ -67,6 +67,7 @@ class Density:
 
     @property
     def dim(self) -> int | None:
+        """The dimension the density is defined in (None: any)."""
         d = int(self._core.dim)
         return d if d else None
 
@@ -428,6 +429,7 @@ class CallableDensity(Density):
 
     @property
     def dim(self) -> int | None:
+        """The dimension the callable takes (None: inferred from the solve)."""
         return self._arity
 
     def core_for(self, dim: int):

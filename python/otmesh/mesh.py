@@ -253,38 +253,48 @@ class MeshResult(Mesh):
 
     @property
     def residual(self) -> float:
+        """max |F| of the returned mesh (the report's)."""
         return self.report.residual
 
     @property
     def iterations(self) -> int:
+        """Newton steps on the finest grid."""
         return self.report.iterations
 
     @property
     def history(self) -> np.ndarray:
+        """max |F| after each Newton step on the finest grid."""
         return self.report.history
 
     @property
     def converged(self) -> bool:
+        """Whether max |F| reached rtol."""
         return self.report.converged
 
     @property
     def status(self) -> str:
+        """How the solve ended: converged, max_iterations, stagnated, line_search_failed,
+        continuation_failed or not_admissible."""
         return self.report.status
 
     @property
     def message(self) -> str:
+        """The solve's one-line account (what happened, and what to do if it failed)."""
         return self.report.message
 
     @property
     def krylov_iterations(self) -> int:
+        """FGMRES iterations over all grids."""
         return self.report.krylov_iterations
 
     @property
     def levels(self) -> list:
+        """What happened on each grid of the nested iteration (coarse to fine)."""
         return self.report.levels
 
     @property
     def seconds(self) -> float:
+        """Wall time of the solve."""
         return self.report.seconds
 
     def __repr__(self) -> str:

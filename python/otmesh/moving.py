@@ -141,10 +141,12 @@ class PMA:
 
     @property
     def dim(self) -> int:
+        """The dimension (2 or 3)."""
         return len(self.domain)
 
     @property
     def shape(self) -> tuple:
+        """Nodes per axis."""
         return tuple(self._grid.nodes)
 
     def _unknowns(self) -> tuple:
@@ -173,10 +175,12 @@ class PMA:
 
     @property
     def y(self) -> np.ndarray:
+        """Node y-coordinates of the current mesh."""
         return self.nodes[1]
 
     @property
     def z(self) -> np.ndarray:
+        """Node z-coordinates of the current mesh (3-D)."""
         if self.dim < 3:
             raise AttributeError("a 2-D PMA mesh has no z")
         return self.nodes[2]
