@@ -19,6 +19,9 @@ MODULES = [
     "otmesh.solver",
     "otmesh.mesh",
     "otmesh.io",
+    "otmesh.errors",
+    "otmesh.conservation",
+    "otmesh.buckley_leverett",
 ]
 
 

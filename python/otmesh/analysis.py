@@ -49,7 +49,14 @@ __all__ = [
 
 
 class TangledMeshWarning(RuntimeWarning):
-    """The mesh has nodes with det J <= 0 or cells with a non-positive corner Jacobian."""
+    """The mesh has nodes with det J <= 0 or cells with a non-positive corner Jacobian.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> issubclass(otmesh.analysis.TangledMeshWarning, RuntimeWarning)
+    True
+    """
 
 
 class Axes:
@@ -63,6 +70,13 @@ class Axes:
         Column k is the unit left singular vector of sigma_(k+1).
     sigma1, sigma2, sigma3, u1, u2, u3 : numpy.ndarray
         The same one at a time (u_k of shape (..., d)); sigma3 and u3 in 3-D only.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> ax = otmesh.analysis.singular_values(otmesh.uniform_mesh(5))
+    >>> float(ax.sigma1.max()), float(ax.sigma2.min())  # the identity map
+    (1.0, 1.0)
     """
 
     def __init__(self, sigma: np.ndarray, u: np.ndarray):

@@ -50,7 +50,14 @@ PAPER: dict[str, Any] = {"alpha": 1.0, "max_compression": math.inf, "eps": 1.0, 
 
 
 def initial_condition(x, y):
-    """u = 1 inside the disc of radius sqrt(1/18) about (0.5, 0.5), 0 outside."""
+    """u = 1 inside the disc of radius sqrt(1/18) about (0.5, 0.5), 0 outside.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> float(bl.initial_condition(0.5, 0.5)), float(bl.initial_condition(0.0, 0.0))
+    (1.0, 0.0)
+    """
     return (((np.asarray(x) - 0.5) ** 2 + (np.asarray(y) - 0.5) ** 2) < 1.0 / 18.0).astype(np.float64)
 
 
@@ -62,6 +69,13 @@ class BLResult:
     mass0 / mass (sum u |K| at the start and end), outflow (mass that left through the boundary),
     min_u / max_u over the whole run, min_cell_area over the whole run, seconds and the split
     ``timings`` (monitor, pma, remap, pde), and ``snapshots`` (dicts t, x, y, u) if asked for.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> r = bl.run(8, 0.01)  # 8 x 8 cells to t = 0.01
+    >>> r.u.shape, r.x.shape, round(r.t, 12)
+    ((8, 8), (9, 9), 0.01)
     """
 
     x: np.ndarray
@@ -85,11 +99,29 @@ class BLResult:
 
     @property
     def mass_error(self) -> float:
-        """(mass + outflow - mass0) / mass0: zero up to rounding for a conservative scheme."""
+        """(mass + outflow - mass0) / mass0: zero up to rounding for a conservative scheme.
+
+        Examples
+        --------
+        >>> from otmesh import buckley_leverett as bl
+        >>> r = bl.run(8, 0.01)  # 8 x 8 cells to t = 0.01
+        >>> abs(r.mass_error) < 1e-12
+        True
+        """
         return (self.mass + self.outflow - self.mass0) / self.mass0
 
     def save(self, path) -> str:
-        """``.npz`` with x, y, u, t (and the run's figures); numpy.load reads it."""
+        """``.npz`` with x, y, u, t (and the run's figures); numpy.load reads it.
+
+        Examples
+        --------
+        >>> from otmesh import buckley_leverett as bl
+        >>> r = bl.run(8, 0.01)  # 8 x 8 cells to t = 0.01
+        >>> import os, tempfile, numpy as np
+        >>> path = r.save(os.path.join(tempfile.mkdtemp(), "bl.npz"))
+        >>> sorted(np.load(path))[:4]
+        ['adaptive', 'mass', 'mass0', 'outflow']
+        """
         import os
 
         p = os.fspath(path)
@@ -209,6 +241,13 @@ def run(
     MovingMeshError
         If the monitor returns non-positive values, or the mesh cannot be kept untangled even with
         ``max_pma_substeps`` PMA substeps. ``error.state`` is the last good state as a BLResult.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> r = bl.run(8, 0.01)  # 8 x 8 cells to t = 0.01
+    >>> r.pde_steps > 0, r.min_u >= 0, r.max_u <= 1 + 1e-12
+    (True, True, True)
     """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 4:
         raise ValueError(f"n must be an integer >= 4 (cells per axis), got {n!r}")
@@ -337,6 +376,14 @@ def _is_uniform_grid(x: np.ndarray, y: np.ndarray) -> bool:
 def reference_function(reference: BLResult) -> Callable:
     """The bilinear interpolant of a uniform-grid run's cell averages (at the cell centres; the
     values of the edge cells held to the walls): a second-order accurate u(x, y) of the reference.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> ref = bl.run(8, 0.01, adaptive=False)
+    >>> f = bl.reference_function(ref)
+    >>> round(float(f(0.5, 0.5)), 2)  # inside the disc
+    1.0
     """
     if not _is_uniform_grid(reference.x, reference.y):
         raise ValueError("the reference must be a uniform-mesh run (adaptive=False)")
@@ -360,7 +407,16 @@ def reference_averages(result: BLResult, reference: BLResult) -> np.ndarray:
     """The reference's averages over the result's cells: exact block averages when the result is a
     uniform grid nested in the reference's, otherwise q x q midpoint quadrature in each cell of the
     reference's bilinear interpolant (:func:`reference_function`), q chosen so the points are at
-    most one reference cell apart in the largest cell."""
+    most one reference cell apart in the largest cell.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> ref = bl.run(16, 0.01, adaptive=False)
+    >>> coarse = bl.run(8, 0.01, adaptive=False)
+    >>> bl.reference_averages(coarse, ref).shape  # exact block averages: a nested uniform grid
+    (8, 8)
+    """
     f = reference_function(reference)
     x, y = result.x, result.y
     (nr, mr), (n, m) = np.shape(reference.u), (x.shape[0] - 1, x.shape[1] - 1)
@@ -399,6 +455,14 @@ def l1_error(result: BLResult, reference: BLResult, kind: str = "average") -> fl
         constant result against the reference at the reference's cell centroids (exact point
         location), which adds the first-order error of representing u by constants on the
         result's cells.
+
+    Examples
+    --------
+    >>> from otmesh import buckley_leverett as bl
+    >>> ref = bl.run(16, 0.01, adaptive=False)
+    >>> e = bl.l1_error(bl.run(8, 0.01, adaptive=False), ref)
+    >>> 0 < e < 0.1
+    True
     """
     if kind == "average":
         ref = reference_averages(result, reference)

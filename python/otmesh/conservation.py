@@ -70,6 +70,16 @@ class ConservationLaw:
         Fraction (0, 1] of the monotone step bound used by :meth:`max_dt` (default 0.9).
     second_order : bool
         False: the first-order (monotone) scheme alone.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from otmesh.conservation import ConservationLaw
+    >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+    >>> law.u = np.full((8, 8), 0.5)
+    >>> info = law.step(law.max_dt())
+    >>> float(law.u.max())  # a constant stays constant
+    0.5
     """
 
     def __init__(
@@ -116,22 +126,61 @@ class ConservationLaw:
         return np.ascontiguousarray(x), np.ascontiguousarray(y)
 
     def set_mesh(self, x, y) -> None:
-        """Put the (unchanged) state on new nodes without remapping (e.g. before the first step)."""
+        """Put the (unchanged) state on new nodes without remapping (e.g. before the first step).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> x, y = np.meshgrid(np.linspace(0, 1, 9) ** 1.5, np.linspace(0, 1, 9), indexing="ij")
+        >>> law.set_mesh(x, y)
+        >>> round(float(law.areas.sum()), 12)
+        1.0
+        """
         self._core.set_mesh(*self._nodes(x, y, "set_mesh"))
 
     @property
     def x(self) -> np.ndarray:
-        """Node x-coordinates of the current mesh, shape (n+1, n+1)."""
+        """Node x-coordinates of the current mesh, shape (n+1, n+1).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.x.shape
+        (9, 9)
+        """
         return self._core.x
 
     @property
     def y(self) -> np.ndarray:
-        """Node y-coordinates of the current mesh, shape (n+1, n+1)."""
+        """Node y-coordinates of the current mesh, shape (n+1, n+1).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.y[0, :3]
+        array([0.   , 0.125, 0.25 ])
+        """
         return self._core.y
 
     @property
     def u(self) -> np.ndarray:
-        """Cell averages (ncx, ncy)."""
+        """Cell averages (ncx, ncy).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.arange(64.0).reshape(8, 8)
+        >>> float(law.u[1, 0])
+        8.0
+        """
         return self._core.u
 
     @u.setter
@@ -145,29 +194,90 @@ class ConservationLaw:
 
     @property
     def areas(self) -> np.ndarray:
-        """Cell areas carried by the geometric conservation law (equal to the geometric ones to rounding)."""
+        """Cell areas carried by the geometric conservation law (equal to the geometric ones to rounding).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> float(law.areas[0, 0])
+        0.015625
+        """
         return self._core.areas
 
     def mass(self) -> float:
-        """sum u |K|."""
+        """sum u |K|.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.ones((8, 8))
+        >>> law.mass()
+        1.0
+        """
         return self._core.mass()
 
     @property
     def boundary_outflow(self) -> float:
-        """Mass that has left through the boundary so far."""
+        """Mass that has left through the boundary so far.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.ones((8, 8))
+        >>> info = law.step(law.max_dt())
+        >>> law.boundary_outflow > 0  # the flow (1, 0.5) leaves through the right and top sides
+        True
+        """
         return self._core.boundary_outflow()
 
     def max_dt(self) -> float:
-        """The largest step the scheme takes on the current mesh and state (cfl times the bound)."""
+        """The largest step the scheme takes on the current mesh and state (cfl times the bound).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.ones((8, 8))
+        >>> round(law.max_dt(), 6)  # 0.9 |K| / (sum over the faces of |speed . n| |e|) = 0.9 h / 3
+        0.0375
+        """
         return self._core.max_dt()
 
     def node_gradient(self):
-        """grad u at the nodes (average of the adjacent cells' least-squares gradients)."""
+        """grad u at the nodes (average of the adjacent cells' least-squares gradients).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.zeros((8, 8))
+        >>> ux, uy = law.node_gradient()
+        >>> ux.shape, float(abs(ux).max())
+        ((9, 9), 0.0)
+        """
         return self._core.node_gradient()
 
     def monitor(self, alpha: float = 1.0) -> np.ndarray:
         """The arc-length monitor sqrt(1 + alpha |grad u|^2) of the current u at the nodes: a
-        ready-made density for :meth:`otmesh.moving.PMA.step`."""
+        ready-made density for :meth:`otmesh.moving.PMA.step`.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.zeros((8, 8))
+        >>> float(law.monitor().max())  # sqrt(1 + |grad u|^2) of a constant
+        1.0
+        """
         from .moving import arc_length_monitor
 
         ux, uy = self.node_gradient()
@@ -175,7 +285,18 @@ class ConservationLaw:
 
     # -- time stepping ------------------------------------------------------------------------
     def step(self, dt: float) -> dict:
-        """Advance by dt on the current mesh; MovingMeshError if dt exceeds max_dt() (state kept)."""
+        """Advance by dt on the current mesh; MovingMeshError if dt exceeds max_dt() (state kept).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.ones((8, 8))
+        >>> info = law.step(law.max_dt())
+        >>> sorted(info)[:2]
+        [...]
+        """
         h = _checks.positive(dt, "dt")
         try:
             info = self._core.step(h)
@@ -187,7 +308,19 @@ class ConservationLaw:
 
     def remap(self, x, y) -> int:
         """Move the mesh to the nodes (x, y), carrying u conservatively; returns the substeps used.
-        MovingMeshError if the new mesh has a non-positive cell (state kept)."""
+        MovingMeshError if the new mesh has a non-positive cell (state kept).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from otmesh.conservation import ConservationLaw
+        >>> law = ConservationLaw(8, "linear", 0.0, a=1.0, b=0.5)
+        >>> law.u = np.full((8, 8), 0.7)
+        >>> x, y = np.meshgrid(np.linspace(0, 1, 9) ** 1.2, np.linspace(0, 1, 9), indexing="ij")
+        >>> substeps = law.remap(x, y)
+        >>> float(abs(law.u - 0.7).max()) < 1e-14  # the geometric conservation law
+        True
+        """
         X, Y = self._nodes(x, y, "remap")
         try:
             return self._core.remap(X, Y)

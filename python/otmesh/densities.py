@@ -55,6 +55,15 @@ class Density:
     dim : int or None
         The number of coordinates it takes, or None for a density defined in any dimension
         (:func:`constant`, a :func:`ring` centred at the origin by default).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> rho = otmesh.densities.ring(10, 100, 0.25)
+    >>> isinstance(rho, otmesh.densities.Density)
+    True
+    >>> float(rho(0.25, 0.0))  # on the ring: 1 + 10
+    11.0
     """
 
     def __init__(self, core, description: str):
@@ -67,12 +76,27 @@ class Density:
 
     @property
     def dim(self) -> int | None:
-        """The dimension the density is defined in (None: any)."""
+        """The dimension the density is defined in (None: any).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> print(otmesh.densities.ring(10, 100, 0.25).dim)  # any dimension
+        None
+        """
         d = int(self._core.dim)
         return d if d else None
 
     def core_for(self, dim: int):
-        """The compiled density for points of ``dim`` coordinates (TypeError if it takes another number)."""
+        """The compiled density for points of ``dim`` coordinates (TypeError if it takes another number).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> core = otmesh.densities.constant(2.0).core_for(3)  # the compiled density for 3-D solves
+        >>> core is not None
+        True
+        """
         if self.dim is not None and self.dim != dim:
             raise TypeError(f"{self!r} takes {self.dim} coordinates but the domain has {dim} axes")
         return self._core
@@ -91,7 +115,15 @@ class Density:
         return self._core.evaluate(pts, False).reshape(shape)
 
     def gradient(self, *coords) -> tuple[np.ndarray, ...]:
-        """The partial derivatives (d rho/dx, d rho/dy[, d rho/dz]) at the points."""
+        """The partial derivatives (d rho/dx, d rho/dy[, d rho/dz]) at the points.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> gx, gy = otmesh.densities.front(5, 10).gradient(np.array([0.0]), np.array([0.0]))  # normal (1, 0)
+        >>> abs(float(gy[0]))
+        0.0
+        """
         pts, shape = self._points(coords)
         _, g = self._core.evaluate(pts, True)
         return tuple(np.ascontiguousarray(g[:, a]).reshape(shape) for a in range(pts.shape[1]))
@@ -154,7 +186,15 @@ def ring(alpha1: float, alpha2: float, a: float = 0.0, centre=None) -> Density:
 
 
 def blowup(alpha1: float, alpha2: float, centre=None) -> Density:
-    """The blow-up density: :func:`ring` with a = 0 (section 4.2.1)."""
+    """The blow-up density: :func:`ring` with a = 0 (section 4.2.1).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> rho = otmesh.densities.blowup(50, 100)  # 1 + 50 exp(-100 r^2)
+    >>> float(rho(0.0, 0.0))
+    51.0
+    """
     return ring(alpha1, alpha2, 0.0, centre)
 
 
@@ -263,6 +303,14 @@ def sinusoid(
     rho = 1 + alpha1 sech^2(alpha2 Psi),  Psi = y - y0 - amplitude sin(2 pi (x - shift) / period).
 
     The defaults give the paper's Psi = y - 0.2 sin(2 pi (x + 0.5)).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> rho = otmesh.densities.sinusoid(0.5, 0.5)
+    >>> m = otmesh.solve(rho, n=17, bc='periodic')
+    >>> m.converged
+    True
     """
     a1 = _above_minus_one(alpha1, "alpha1")
     a2 = _checks.positive(alpha2, "alpha2", allow_zero=True)
@@ -406,6 +454,13 @@ class CallableDensity(Density):
     central differences (step 6e-6 (L + |x|), L the extent of the points asked for at once, so
     a whole grid's extent, or 1 for a single point), in the same single call of ``f`` on a stacked
     array. The dimension is ``dim`` if given, else the number of arguments ``f`` takes.
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> rho = otmesh.densities.from_callable(lambda x, y: 1 + x**2)
+    >>> type(rho).__name__, float(rho(2.0, 0.0))
+    ('CallableDensity', 5.0)
     """
 
     def __init__(self, f: Callable, gradient: Callable | None = None, dim: int | None = None, description: str = ""):
@@ -429,11 +484,26 @@ class CallableDensity(Density):
 
     @property
     def dim(self) -> int | None:
-        """The dimension the callable takes (None: inferred from the solve)."""
+        """The dimension the callable takes (None: inferred from the solve).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> otmesh.densities.from_callable(lambda x, y: 1 + x**2).dim
+        2
+        """
         return self._arity
 
     def core_for(self, dim: int):
-        """The compiled density for points of ``dim`` coordinates (TypeError if f takes another number)."""
+        """The compiled density for points of ``dim`` coordinates (TypeError if f takes another number).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> rho = otmesh.densities.from_callable(lambda x, y: 1 + x**2)
+        >>> rho.core_for(2) is not None
+        True
+        """
         if self._arity is not None and self._arity != dim:
             names = ", ".join(_checks.AXIS_NAMES[: self._arity])
             raise TypeError(
@@ -513,7 +583,15 @@ def from_callable(f: Callable, gradient: Callable | None = None, dim: int | None
 
 
 def as_density(obj) -> Density:
-    """An otmesh density for ``obj`` (a density, or a callable f(x, y) / f(x, y, z))."""
+    """An otmesh density for ``obj`` (a density, or a callable f(x, y) / f(x, y, z)).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> rho = otmesh.densities.as_density(lambda x, y: 2 + 0 * x)  # a callable becomes a Density
+    >>> float(rho(0.3, 0.4))
+    2.0
+    """
     if isinstance(obj, Density):
         return obj
     if callable(obj):

@@ -14,6 +14,15 @@ class ConvergenceError(RuntimeError):
         max |F| before each Newton step on the finest grid (and at the end).
     result : MeshResult
         The last iterate (``result.converged`` is False); its mesh is never tangled.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> try:
+    ...     otmesh.solve(otmesh.densities.ring(10, 200, 0.25), n=33, max_iterations=1)
+    ... except otmesh.ConvergenceError as e:
+    ...     print(e.result.status, e.result.min_cell_area > 0)
+    max_iterations True
     """
 
     def __init__(self, message: str, history, result=None):
@@ -34,6 +43,16 @@ class MovingMeshError(ValueError):
         The offending value (the time step, the density value, ...).
     state : object
         The last good state (the solver itself, or a partial result of a run).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> pma = otmesh.moving.PMA(n=9)
+    >>> try:
+    ...     pma.step(lambda x, y: -np.ones_like(x), dt=0.1)
+    ... except otmesh.errors.MovingMeshError as e:
+    ...     print(e.step, 'rho' in str(e))
+    1 True
     """
 
     def __init__(self, message: str, step: int, value=None, state=None):

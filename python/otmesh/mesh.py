@@ -41,6 +41,13 @@ class Mesh:
         The box (one (lo, hi) per axis) and the boundary condition of each axis.
     density : Density
         The density the mesh equidistributes.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.uniform_mesh((3, 4))
+    >>> m
+    Mesh(shape=(3, 4), ...)
     """
 
     nodes: tuple
@@ -57,27 +64,66 @@ class Mesh:
     # --- shape and nodes
     @property
     def dim(self) -> int:
-        """Number of axes (2 or 3)."""
+        """Number of axes (2 or 3).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.dim
+        2
+        """
         return len(self.nodes)
 
     @property
     def shape(self) -> tuple:
-        """Nodes per axis, (nx, ny) or (nx, ny, nz)."""
+        """Nodes per axis, (nx, ny) or (nx, ny, nz).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.shape
+        (3, 4)
+        """
         return tuple(self.nodes[0].shape)
 
     @property
     def x(self) -> np.ndarray:
-        """Physical x of every node."""
+        """Physical x of every node.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.x[:, 0]
+        array([0. , 0.5, 1. ])
+        """
         return self.nodes[0]
 
     @property
     def y(self) -> np.ndarray:
-        """Physical y of every node."""
+        """Physical y of every node.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.y[0]
+        array([0.        , 0.33333333, 0.66666667, 1.        ])
+        """
         return self.nodes[1]
 
     @property
     def z(self) -> np.ndarray:
-        """Physical z of every node (3-D meshes only)."""
+        """Physical z of every node (3-D meshes only).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> otmesh.uniform_mesh((3, 3, 3), domain=((0, 1),) * 3).z[0, 0]
+        array([0. , 0.5, 1. ])
+        """
         if self.dim < 3:
             raise AttributeError("a 2-D mesh has no z")
         return self.nodes[2]
@@ -85,24 +131,55 @@ class Mesh:
     @property
     def points(self) -> np.ndarray:
         """The nodes as an (N, dim) array in "ij" order (node (i, j[, k]) is row
-        ``np.ravel_multi_index((i, j[, k]), shape)``), as meshio takes them."""
+        ``np.ravel_multi_index((i, j[, k]), shape)``), as meshio takes them.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.points.shape
+        (12, 2)
+        """
         if "points" not in self._cache:
             self._cache["points"] = np.ascontiguousarray(np.stack([c.ravel() for c in self.nodes], axis=-1))
         return self._cache["points"]
 
     @property
     def xi(self) -> np.ndarray:
-        """The computational coordinates of the first axis."""
+        """The computational coordinates of the first axis.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.xi  # the computational coordinates of the first axis
+        array([0. , 0.5, 1. ])
+        """
         return self.axes[0]
 
     @property
     def eta(self) -> np.ndarray:
-        """The computational coordinates of the second axis."""
+        """The computational coordinates of the second axis.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.eta  # the computational coordinates of the second axis
+        array([0.        , 0.33333333, 0.66666667, 1.        ])
+        """
         return self.axes[1]
 
     @property
     def zeta(self) -> np.ndarray:
-        """The computational coordinates of the third axis (3-D only)."""
+        """The computational coordinates of the third axis (3-D only).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> otmesh.uniform_mesh((3, 3, 4), domain=((0, 1),) * 3).zeta.shape
+        (4,)
+        """
         if self.dim < 3:
             raise AttributeError("a 2-D mesh has no zeta")
         return self.axes[2]
@@ -111,7 +188,15 @@ class Mesh:
     @property
     def jacobian(self) -> np.ndarray:
         """J = I + H_h phi at every node, shape ``shape + (dim, dim)`` (symmetric: the Hessian
-        of the convex potential P), from the solver's finite differences."""
+        of the convex potential P), from the solver's finite differences.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> m.jacobian.shape, float(m.jacobian[1, 1, 0, 0])
+        ((3, 4, 2, 2), 1.0)
+        """
         if self._jac is not None:
             return self._jac
         if "jacobian" not in self._cache:
@@ -122,7 +207,15 @@ class Mesh:
     @property
     def theta(self) -> float:
         """theta = (integral of rho over the domain) / |domain| (``thetadef``), by 3-point Gauss
-        quadrature per axis on each cell of the adapted mesh."""
+        quadrature per axis on each cell of the adapted mesh.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> round(m.theta, 6) > 1  # the mean of rho over the box
+        True
+        """
         if "theta" not in self._cache:
             total = _core.integrate_density(self._grid, list(self.nodes), self.density.core_for(self.dim))
             self._cache["theta"] = float(total / np.prod([hi - lo for lo, hi in self.domain]))
@@ -136,7 +229,15 @@ class Mesh:
     @property
     def cell_measures(self) -> np.ndarray:
         """Signed area (2-D) or volume (3-D) of every cell, shape (nx - 1, ny - 1[, nz - 1]):
-        the exact integral of det of the cell's bilinear / trilinear map."""
+        the exact integral of det of the cell's bilinear / trilinear map.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> round(float(m.cell_measures.sum()), 12)  # the cells tile the box
+        1.0
+        """
         return self._cells()[0]
 
     @property
@@ -144,17 +245,41 @@ class Mesh:
         """The smallest corner Jacobian of every cell, shape (nx - 1, ny - 1[, nz - 1]): at each
         of the 2^dim corners, det of the edge vectors from that corner into the cell. A cell is
         valid (a convex, positively oriented quadrilateral; an untangled hexahedron) when all of
-        them are positive."""
+        them are positive.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.uniform_mesh((3, 4))
+        >>> bool((m.corner_jacobians > 0).all())
+        True
+        """
         return self._cells()[1]
 
     @property
     def min_cell_area(self) -> float:
-        """Smallest signed cell measure (area in 2-D, volume in 3-D)."""
+        """Smallest signed cell measure (area in 2-D, volume in 3-D).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.min_cell_area > 0
+        True
+        """
         return float(self.cell_measures.min())
 
     @property
     def invalid_cells(self) -> int:
-        """Number of cells with a corner Jacobian <= 0 (0 for every mesh the solver returns)."""
+        """Number of cells with a corner Jacobian <= 0 (0 for every mesh the solver returns).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.invalid_cells
+        0
+        """
         return int(np.count_nonzero(~(self.corner_jacobians > 0)))
 
     # --- the map between the nodes
@@ -224,6 +349,13 @@ class SolveReport:
         The mesh came from Newton started at a given phi (:class:`otmesh.MongeAmpereSolver`);
         False for a cold solve, also when a warm start was tried and the cold solve replaced it
         (the message says so).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> m.report.status, m.report.converged
+    ('converged', True)
     """
 
     residual: float
@@ -247,54 +379,133 @@ class MeshResult(Mesh):
     The report's fields are also attributes of the result (``m.residual``, ``m.iterations``,
     ``m.history``, ``m.converged``, ``m.status``, ``m.message``, ``m.krylov_iterations``,
     ``m.levels``, ``m.seconds``).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> m
+    MeshResult(shape=(17, 17), bc=('neumann', 'neumann'), converged=True, ...)
     """
 
     report: SolveReport = None  # type: ignore[assignment]  # always given by solve()
 
     @property
     def residual(self) -> float:
-        """max |F| of the returned mesh (the report's)."""
+        """max |F| of the returned mesh (the report's).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.residual < 1e-10
+        True
+        """
         return self.report.residual
 
     @property
     def iterations(self) -> int:
-        """Newton steps on the finest grid."""
+        """Newton steps on the finest grid.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.iterations == len(m.history) - 1
+        True
+        """
         return self.report.iterations
 
     @property
     def history(self) -> np.ndarray:
-        """max |F| after each Newton step on the finest grid."""
+        """max |F| after each Newton step on the finest grid.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> bool(m.history[-1] == m.residual)
+        True
+        """
         return self.report.history
 
     @property
     def converged(self) -> bool:
-        """Whether max |F| reached rtol."""
+        """Whether max |F| reached rtol.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.converged
+        True
+        """
         return self.report.converged
 
     @property
     def status(self) -> str:
         """How the solve ended: converged, max_iterations, stagnated, line_search_failed,
-        continuation_failed or not_admissible."""
+        continuation_failed or not_admissible.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.status
+        'converged'
+        """
         return self.report.status
 
     @property
     def message(self) -> str:
-        """The solve's one-line account (what happened, and what to do if it failed)."""
+        """The solve's one-line account (what happened, and what to do if it failed).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.message
+        'converged: max|F| = ... <= rtol = 1e-10 after ... Newton steps on the finest grid'
+        """
         return self.report.message
 
     @property
     def krylov_iterations(self) -> int:
-        """FGMRES iterations over all grids."""
+        """FGMRES iterations over all grids.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.krylov_iterations > 0
+        True
+        """
         return self.report.krylov_iterations
 
     @property
     def levels(self) -> list:
-        """What happened on each grid of the nested iteration (coarse to fine)."""
+        """What happened on each grid of the nested iteration (coarse to fine).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> len(m.levels) >= 1
+        True
+        """
         return self.report.levels
 
     @property
     def seconds(self) -> float:
-        """Wall time of the solve."""
+        """Wall time of the solve.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m.seconds > 0
+        True
+        """
         return self.report.seconds
 
     def __repr__(self) -> str:

@@ -42,7 +42,17 @@ __all__ = ["PMA", "PMAStep", "arc_length_monitor", "smooth"]
 @dataclass(frozen=True)
 class PMAStep:
     """What one PMA step did: min det(I + H phi), the smallest corner Jacobian of the cells
-    (> 0: every cell valid) and max (rho det)^(1/d)."""
+    (> 0: every cell valid) and max (rho det)^(1/d).
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> pma = otmesh.moving.PMA(n=9)
+    >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+    >>> info = pma.step(rho, dt=0.01)
+    >>> info.step, info.min_corner > 0
+    (1, True)
+    """
 
     step: int
     dt: float
@@ -106,6 +116,16 @@ class PMA:
         How (I - gamma Lap) is inverted (exact fast diagonalisation by default).
     start : Mesh, optional
         Start from this mesh (e.g. from :func:`otmesh.solve`) instead of the uniform grid.
+
+    Examples
+    --------
+    >>> import numpy as np, otmesh
+    >>> pma = otmesh.moving.PMA(n=9)
+    >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+    >>> for _ in range(5):
+    ...     info = pma.step(rho, dt=0.01)
+    >>> pma.steps, pma.x.shape
+    (5, (9, 9))
     """
 
     def __init__(
@@ -141,19 +161,44 @@ class PMA:
 
     @property
     def dim(self) -> int:
-        """The dimension (2 or 3)."""
+        """The dimension (2 or 3).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> pma.dim
+        2
+        """
         return len(self.domain)
 
     @property
     def shape(self) -> tuple:
-        """Nodes per axis."""
+        """Nodes per axis.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> pma.shape
+        (9, 9)
+        """
         return tuple(self._grid.nodes)
 
     def _unknowns(self) -> tuple:
         return tuple(a.m for a in self._grid.axes)
 
     def set_phi(self, phi) -> None:
-        """Set the mesh from phi on all nodes (shape ``shape``; periodic copies are dropped)."""
+        """Set the mesh from phi on all nodes (shape ``shape``; periodic copies are dropped).
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> pma.set_phi(np.zeros((9, 9)))  # the uniform mesh
+        >>> float(pma.x[4, 0])
+        0.5
+        """
         full = np.asarray(phi, dtype=np.float64)
         if full.shape != self.shape:
             raise ValueError(f"phi has shape {full.shape}, the mesh has {self.shape} nodes")
@@ -163,24 +208,56 @@ class PMA:
 
     @property
     def nodes(self) -> tuple:
-        """The physical nodes (x, y[, z]), each of shape ``shape``, ``indexing="ij"``."""
+        """The physical nodes (x, y[, z]), each of shape ``shape``, ``indexing="ij"``.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> x, y = pma.nodes
+        >>> x.shape == y.shape == (9, 9)
+        True
+        """
         if self._nodes is None:
             self._nodes = tuple(self._core.nodes())
         return self._nodes
 
     @property
     def x(self) -> np.ndarray:
-        """Physical nodes x, ``indexing="ij"``."""
+        """Physical nodes x, ``indexing="ij"``.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> pma.x[:, 0]
+        array([0.   , 0.125, 0.25 , 0.375, 0.5  , 0.625, 0.75 , 0.875, 1.   ])
+        """
         return self.nodes[0]
 
     @property
     def y(self) -> np.ndarray:
-        """Node y-coordinates of the current mesh."""
+        """Node y-coordinates of the current mesh.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> float(pma.y[0, -1])
+        1.0
+        """
         return self.nodes[1]
 
     @property
     def z(self) -> np.ndarray:
-        """Node z-coordinates of the current mesh (3-D)."""
+        """Node z-coordinates of the current mesh (3-D).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> otmesh.moving.PMA(n=5, domain=((0, 1),) * 3).z.shape
+        (5, 5, 5)
+        """
         if self.dim < 3:
             raise AttributeError("a 2-D PMA mesh has no z")
         return self.nodes[2]
@@ -225,6 +302,15 @@ class PMA:
         MovingMeshError
             If rho is not finite and positive, or the step would tangle the mesh (then try a
             smaller dt); the mesh is unchanged.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+        >>> info = pma.step(rho, dt=0.01)
+        >>> info.min_det > 0
+        True
         """
         h = _checks.positive(dt, "dt")
         v = self._rho(rho)
@@ -249,7 +335,18 @@ class PMA:
         """Move the mesh to the equidistributing mesh of ``rho`` (a Density or a callable
         rho(x, y[, z]); not node values), solved by Newton's method with :func:`otmesh.solve`
         (``solve_options`` are passed on): the way out when the monitor has moved faster than
-        the mesh could follow. Time and step count are kept."""
+        the mesh could follow. Time and step count are kept.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+        >>> pma.reset(rho)  # the Newton mesh of rho
+        >>> m = otmesh.solve(rho, n=9)
+        >>> float(abs(pma.x - m.x).max()) < 1e-8
+        True
+        """
         from .solver import solve
 
         m = solve(rho, n=self.shape, domain=self.domain, bc=self.bc, **solve_options)
@@ -262,6 +359,16 @@ class PMA:
         ``rho`` (values at the nodes, or a callable) is the density the mesh was adapted to; the
         mesh's ``density`` returns those values at the mesh nodes (and only there), and its
         theta (and theta_h) is the trapezoid rule of rho det J over the computational grid.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+        >>> info = pma.step(rho, dt=0.01)
+        >>> m = pma.as_result(rho)
+        >>> m.shape, m.min_cell_area > 0
+        ((9, 9), True)
         """
         from .densities import Density
 
@@ -311,7 +418,18 @@ class PMA:
 
     def relax(self, rho, dt: float, rtol: float = 1e-10, max_steps: int = 10000) -> int:
         """Step with a fixed density until the mesh stops moving (max node change <= rtol times
-        the domain size). Returns the number of steps; MovingMeshError if max_steps is reached."""
+        the domain size). Returns the number of steps; MovingMeshError if max_steps is reached.
+
+        Examples
+        --------
+        >>> import numpy as np, otmesh
+        >>> pma = otmesh.moving.PMA(n=9)
+        >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
+        >>> steps = pma.relax(rho, dt=0.05, rtol=1e-8)
+        >>> m = otmesh.solve(rho, n=9)
+        >>> float(abs(pma.x - m.x).max()) < 1e-6  # the same discretisation: the Newton mesh
+        True
+        """
         size = max(hi - lo for lo, hi in self.domain)
         for k in range(1, int(max_steps) + 1):
             old = [c.copy() for c in self.nodes]

@@ -32,6 +32,13 @@ def make_grid(n, domain, bc):
     -------
     (grid, box, bcs)
         The core's Grid2 or Grid3, the checked box and the boundary condition names per axis.
+
+    Examples
+    --------
+    >>> from otmesh.solver import make_grid
+    >>> grid, box, bc = make_grid(17, ((0, 1), (0, 2)), 'neumann')
+    >>> box, bc
+    (((0.0, 1.0), (0.0, 2.0)), ('neumann', 'neumann'))
     """
     box = _checks.domain_box(domain)
     dim = len(box)
@@ -89,7 +96,15 @@ def uniform_mesh(n, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", density=None)
 
 def memory_available() -> int | None:
     """Bytes of memory this process can expect to use (MemAvailable on Linux, else physical
-    memory), or None when the system does not say."""
+    memory), or None when the system does not say.
+
+    Examples
+    --------
+    >>> from otmesh.solver import memory_available
+    >>> m = memory_available()
+    >>> m is None or m > 0
+    True
+    """
     try:
         with open("/proc/meminfo") as f:
             for line in f:
@@ -413,12 +428,28 @@ class MongeAmpereSolver:
 
     @property
     def shape(self) -> tuple:
-        """Nodes per axis."""
+        """Nodes per axis.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> solver = otmesh.MongeAmpereSolver(n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> solver.shape
+        (17, 17)
+        """
         return tuple(self._grid.nodes)
 
     @property
     def dim(self) -> int:
-        """2 or 3."""
+        """2 or 3.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> solver = otmesh.MongeAmpereSolver(n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> solver.dim
+        2
+        """
         return len(self.domain)
 
     def solve(
@@ -451,6 +482,15 @@ class MongeAmpereSolver:
         ------
         ValueError
             phi0 of the wrong shape or with non-finite values; as :func:`otmesh.solve` otherwise.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> solver = otmesh.MongeAmpereSolver(n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m1 = solver.solve(otmesh.densities.ring(5, 50, 0.25))
+        >>> m2 = solver.solve(otmesh.densities.ring(5, 50, 0.25, centre=(0.01, 0.0)))
+        >>> m2.report.warm_started, m2.converged
+        (True, True)
         """
         density = as_density(rho)
         start = None
@@ -482,7 +522,17 @@ class MongeAmpereSolver:
         return result
 
     def reset(self) -> None:
-        """Forget the previous mesh: the next solve is cold."""
+        """Forget the previous mesh: the next solve is cold.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> solver = otmesh.MongeAmpereSolver(n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> m = solver.solve(otmesh.densities.ring(5, 50, 0.25))
+        >>> solver.reset()
+        >>> solver.last is None
+        True
+        """
         self.last = None
         self._coarse = []
 
