@@ -1,16 +1,15 @@
-"""Every public function, class and method has a docstring; the ones still without an Examples
-section are listed in tests/data/api_without_examples.txt, a list that may only shrink: a new
-public item without Examples fails, and so does a listed item that has gained them (take it off
-the list)."""
+"""The public API (everything in __all__ of every public module, and the public methods and
+properties of its classes) is documented: each item has a docstring with an Examples section;
+tests/test_docs.py runs the examples as doctests."""
 
 import importlib
 import inspect
-from pathlib import Path
 
 MODULES = [
     "otmesh",
     "otmesh.analysis",
     "otmesh.buckley_leverett",
+    "otmesh.cli",
     "otmesh.conservation",
     "otmesh.densities",
     "otmesh.errors",
@@ -18,6 +17,7 @@ MODULES = [
     "otmesh.exact",
     "otmesh.exact.linear",
     "otmesh.exact.profiles",
+    "otmesh.figures",
     "otmesh.io",
     "otmesh.mapping",
     "otmesh.mesh",
@@ -27,7 +27,6 @@ MODULES = [
     "otmesh.prediction",
     "otmesh.solver",
 ]
-KNOWN = Path(__file__).parent / "data" / "api_without_examples.txt"
 
 
 def public_api() -> dict:
@@ -57,12 +56,8 @@ def test_every_public_item_has_a_docstring():
     assert not missing, f"no docstring: {missing}"
 
 
-def test_items_without_examples_only_shrink():
+def test_every_public_item_has_an_examples_section():
     api = public_api()
-    without = {k for k, d in api.items() if "Examples" not in d}
-    known = {line.strip() for line in KNOWN.read_text().splitlines() if line.strip() and not line.startswith("#")}
-    new = sorted(without - known)
-    done = sorted(known - without)
-    assert not new, f"public items without an Examples section (add one): {new}"
-    assert not done, f"these have Examples now or are gone: take them off {KNOWN.name}: {done}"
-    print(f"{len(api) - len(without)} of {len(api)} public items have Examples")
+    without = sorted(k for k, d in api.items() if "Examples" not in d)
+    assert len(api) > 150
+    assert not without, f"public items without an Examples section: {without}"

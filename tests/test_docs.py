@@ -22,6 +22,11 @@ MODULES = [
     "otmesh.errors",
     "otmesh.conservation",
     "otmesh.buckley_leverett",
+    "otmesh.prediction",
+    "otmesh.plotting",
+    "otmesh.examples",
+    "otmesh.figures",
+    "otmesh.cli",
 ]
 
 

@@ -10,6 +10,8 @@ import time
 from . import densities
 from .errors import ConvergenceError
 
+__all__ = ["build_parser", "main"]
+
 DENSITIES = {
     # name: (help, default box per axis, default bc, dimensions it exists in)
     "ring": (
@@ -280,6 +282,15 @@ def _nested_sizes(grid, opt):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``otmesh`` command's argument parser (sub-commands mesh, tables, figures, bl).
+
+    Examples
+    --------
+    >>> from otmesh.cli import build_parser
+    >>> a = build_parser().parse_args(["mesh", "--density", "ring", "--n", "17"])
+    >>> a.command, a.n
+    ('mesh', [17])
+    """
     p = argparse.ArgumentParser(
         prog="otmesh",
         description="r-adaptive meshes by optimal transport (Monge-Ampere equation).",
@@ -531,6 +542,17 @@ def _tables(a) -> int:
 
 
 def main(argv=None) -> int:
+    """Run the ``otmesh`` command with ``argv`` (default: the process's arguments); returns the
+    exit status (0 on success, 2 for a usage error, 1 when the work failed, with the reason on
+    stderr).
+
+    Examples
+    --------
+    >>> from otmesh.cli import main
+    >>> main(["mesh", "--density", "ring", "--n", "17", "--progress", "off"])  # doctest: +ELLIPSIS
+    ring 17x17 ...: converged, ...
+    0
+    """
     parser = build_parser()
     a = parser.parse_args(argv)
     if a.command is None:

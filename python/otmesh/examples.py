@@ -15,7 +15,14 @@ __all__ = ["sinusoid_psi", "sinusoid_example"]
 
 
 def sinusoid_psi(x, y, amplitude=0.2):
-    """Psi = y - amplitude sin(2 pi (x + 0.5)) (`sin`)."""
+    """Psi = y - amplitude sin(2 pi (x + 0.5)) (`sin`).
+
+    Examples
+    --------
+    >>> from otmesh.examples import sinusoid_psi
+    >>> round(float(sinusoid_psi(0.0, 0.2)), 12)
+    0.2
+    """
     return np.asarray(y) - amplitude * np.sin(2 * np.pi * (np.asarray(x) + 0.5))
 
 
@@ -42,6 +49,13 @@ def sinusoid_example(alpha1=50.0, alpha2=50.0, n=60, a=0.25, x1=0.18, x2=0.32, s
     circle, whichever is nearer), boolean masks ``straight`` and ``curvedmask`` over the feature's
     core (rho >= 1 + alpha1/2), the comparisons ``straight_vs_linear``, ``curved_vs_curved``,
     ``curved_vs_linear`` (Comparison objects) and their summaries under ``numbers``.
+
+    Examples
+    --------
+    >>> from otmesh.examples import sinusoid_example
+    >>> r = sinusoid_example(n=33)
+    >>> sorted(r)[:3], r['m'].converged
+    (['curved', 'curved_vs_curved', 'curved_vs_linear'], True)
     """
     rho = densities.sinusoid(alpha1, alpha2, 0.2)
     m = solve(rho, n=n, domain=((-0.5, 0.5), (-0.5, 0.5)), bc=("periodic", "neumann"))

@@ -18,6 +18,8 @@ from . import analysis, densities, exact, plotting
 from .examples import sinusoid_example
 from .solver import solve
 
+__all__ = ["FIGURES", "make_figures"]
+
 SQUARE = ((-0.5, 0.5), (-0.5, 0.5))
 
 CAPTIONS = {
@@ -482,7 +484,34 @@ def _fmt(v, depth=0):
 def make_figures(out: str, only: list | None = None, log=print, dpi: int = 110) -> dict:
     """Write every figure (or those in ``only``) to ``out`` as PNG plus ``index.md``.
 
-    Returns a dict: label -> {"file", "numbers", "seconds"}.
+    Parameters
+    ----------
+    out : str
+        Folder to write into (created if missing).
+    only : list of str, optional
+        Figure labels as in the paper (``FIGURES`` lists them); default all.
+    log : callable
+        Called with one line per figure.
+    dpi : int
+        Resolution of the PNG files.
+
+    Returns
+    -------
+    dict
+        label -> {"file", "numbers", "seconds"}.
+
+    Raises
+    ------
+    ValueError
+        An unknown label (the message lists the known ones).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from otmesh.figures import make_figures
+    >>> done = make_figures(tempfile.mkdtemp(), only=["R1"], log=lambda line: None)
+    >>> done["R1"]["file"]
+    'R1.png'
     """
     labels = list(FIGURES) if not only else list(only)
     unknown = [k for k in labels if k not in FIGURES]

@@ -31,6 +31,16 @@ def save_npz(result, path) -> str:
     shape, float64), history; scalars: theta, theta_h, residual, iterations, converged,
     min_cell_area; strings: bc (one name per axis), status. ``numpy.load`` reads it back with
     ``allow_pickle=False``. Returns the path written.
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> from otmesh import io
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=9, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> folder = tempfile.mkdtemp()
+    >>> path = io.save_npz(m, os.path.join(folder, "ring.npz"))
+    >>> io.load_npz(path)["x"].shape
+    (9, 9)
     """
     path = os.fspath(path)
     names = ("x", "y", "z")[: result.dim]
@@ -68,6 +78,16 @@ def load_npz(path) -> dict:
     ValueError
         The file is not an .npz archive (numpy's zip of arrays), or one of the fields save_npz
         writes does not have its type (a scalar where it expects one, text for ``bc`` / ``status``).
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> from otmesh import io
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=9, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> folder = tempfile.mkdtemp()
+    >>> d = io.load_npz(io.save_npz(m, os.path.join(folder, "ring")))
+    >>> bool((d["y"] == m.y).all())
+    True
     """
     p = os.fspath(path)
     with open(p, "rb") as fh:
@@ -223,7 +243,17 @@ def boundary_facets(shape, cell_type: str, bc=None) -> list:
 
 
 def point_data(result) -> dict:
-    """The node fields written with a mesh: Q_s, rho, det J and the equidistribution error."""
+    """The node fields written with a mesh: Q_s, rho, det J and the equidistribution error.
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> from otmesh import io
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=9, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> folder = tempfile.mkdtemp()
+    >>> sorted(io.point_data(m))[:3]
+    ['Q_s', 'det_J', ...]
+    """
     from . import analysis
 
     J = analysis.jacobian(result)
@@ -267,6 +297,16 @@ def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True
         "bottom", "top"[, "front", "back"], which scikit-fem reads as ``mesh.boundaries``), and
         tagged 1 ... 2 dim in the cell data "otmesh:boundary" (0 on the cells), with the tags'
         names in ``field_data``.
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> from otmesh import io
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=9, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> folder = tempfile.mkdtemp()
+    >>> mesh = io.to_meshio(m)
+    >>> [c.type for c in mesh.cells], len(mesh.points)
+    (['quad', 'line'], 81)
     """
     from . import _checks
     from .analysis import TangledMeshWarning
@@ -375,7 +415,19 @@ def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool =
 def check_path(path) -> str:
     """Check before any work that ``path`` has a suffix otmesh can write: .npz, or one meshio
     knows (then meshio must be installed), in a folder that exists and can be written to.
-    Returns the suffix; ValueError / ImportError if not."""
+    Returns the suffix; ValueError / ImportError if not.
+
+    Examples
+    --------
+    >>> from otmesh import io
+    >>> io.check_path("mesh.npz")
+    '.npz'
+    >>> try:
+    ...     io.check_path("mesh.xyz123")
+    ... except ValueError as e:
+    ...     print("refused")
+    refused
+    """
     raw = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(raw))
     if not os.path.isdir(folder):
@@ -396,7 +448,18 @@ def check_path(path) -> str:
 
 
 def save(result, path, cell_type=None) -> str:
-    """``.npz`` via :func:`save_npz`, anything else via :func:`write_mesh` (used by ``otmesh mesh --out``)."""
+    """``.npz`` via :func:`save_npz`, anything else via :func:`write_mesh` (used by ``otmesh mesh --out``).
+
+    Examples
+    --------
+    >>> import os, tempfile, otmesh
+    >>> from otmesh import io
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=9, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> folder = tempfile.mkdtemp()
+    >>> path = io.save(m, os.path.join(folder, "ring.vtu"))
+    >>> path.endswith(".vtu")
+    True
+    """
     p = os.fspath(path)
     if p.lower().endswith(".npz"):
         return save_npz(result, p)

@@ -71,6 +71,16 @@ def plot_mesh(mesh, ax=None, *, color="k", linewidth=0.4, every=1, zoom=None, **
     -------
     matplotlib.axes.Axes
         With one LineCollection of ceil(nx/every) + ceil(ny/every) lines.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> ax = otmesh.plotting.plot_mesh(m)
+    >>> len(ax.lines) + len(ax.collections) > 0
+    True
     """
     from matplotlib.collections import LineCollection
 
@@ -128,6 +138,16 @@ def plot_ellipses(m, ax=None, *, every=4, scale=0.5, mask=None, color="r", linew
     -------
     matplotlib.axes.Axes
         One ``matplotlib.patches.Ellipse`` per node drawn, in ``ax.patches``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> ax = otmesh.plotting.plot_ellipses(m, every=4)
+    >>> type(ax).__name__
+    'Axes'
     """
     if not _is_result(m):
         raise TypeError(f"plot_ellipses needs a MeshResult (for J), got {type(m).__name__}")
@@ -163,6 +183,16 @@ def plot_field(m, values="skewness", ax=None, *, cmap="viridis", colorbar=True, 
     Returns
     -------
     matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> ax = otmesh.plotting.plot_field(m, "skewness")
+    >>> type(ax).__name__
+    'Axes'
     """
     if not _is_result(m):
         raise TypeError(f"plot_field needs a MeshResult, got {type(m).__name__}")
@@ -189,6 +219,17 @@ def plot_eigen_comparison(comparison, ax=None, *, every=1, scale=0.5, zoom=None,
 
     Semi-axes are lambda_i * scale * h along the eigenvectors: the computed ones from J, the
     predicted ones from the prediction (J~ or J^).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> from otmesh import prediction
+    >>> c = prediction.compare(m, prediction.predict_curved(m, (0.0, 0.0), 0.25, alpha=(5, 50)))
+    >>> type(otmesh.plotting.plot_eigen_comparison(c)).__name__
+    'Axes'
     """
     ax = _axes(ax)
     c = comparison
@@ -211,6 +252,16 @@ def plot_radial_profile(sol, m=None, ax=None, *, quantity="skewness", centre=(0.
     node values as points (Fig. ringmesh3PMA's comparison; section 4.4).
 
     quantity : "skewness" (Q_s), "lambda1", "lambda2" or "R" (R against r)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> sol = otmesh.exact.radial(otmesh.exact.rho_sech(5, 50, 0.25))
+    >>> type(otmesh.plotting.plot_radial_profile(sol, m)).__name__
+    'Axes'
     """
     ax = _axes(ax, (6, 4))
     if quantity not in ("skewness", "lambda1", "lambda2", "R"):
@@ -241,7 +292,18 @@ def plot_radial_profile(sol, m=None, ax=None, *, quantity="skewness", centre=(0.
 
 
 def plot_R_inverse(lf, ax=None, *, which=1, periods=2, samples=2001):
-    """R_i^-1 of a linear feature (Fig. R1): flat where the mesh concentrates."""
+    """R_i^-1 of a linear feature (Fig. R1): flat where the mesh concentrates.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> lf = otmesh.exact.linear_features(otmesh.exact.periodic_shock(50), direction=(1, 1))
+    >>> type(otmesh.plotting.plot_R_inverse(lf)).__name__
+    'Axes'
+    """
     ax = _axes(ax, (5.5, 4.5))
     if which not in (1, 2):
         raise ValueError(f"which must be 1 or 2, got {which!r}")
@@ -373,6 +435,17 @@ def save_mesh_picture(m, path, title=None, dpi: int = 150) -> str:
     """Save a picture of a mesh: the grid lines in 2-D, the middle z-slice with Q_s in 3-D.
 
     Returns the path written (what ``otmesh mesh --plot`` does).
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import otmesh
+    >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> import os, tempfile
+    >>> path = otmesh.plotting.save_mesh_picture(m, os.path.join(tempfile.mkdtemp(), "ring.png"))
+    >>> os.path.exists(path)
+    True
     """
     from matplotlib.figure import Figure
 

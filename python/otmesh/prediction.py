@@ -32,6 +32,16 @@ class Prediction:
     """A predicted Jacobian at the mesh nodes: normal eigenpair (lambda1, e1), tangent (lambda2, e2).
 
     Arrays have the mesh's node shape (nx, ny); e1, e2 have a trailing axis of 2.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> psi = lambda x, y: x**2 + y**2  # the ring is a level set of psi
+    >>> p = prediction.predict_linear(m, psi)
+    >>> type(p).__name__
+    'Prediction'
     """
 
     lambda1: np.ndarray
@@ -43,7 +53,18 @@ class Prediction:
 
     @property
     def J(self) -> np.ndarray:
-        """lambda1 e1 e1^T + lambda2 e2 e2^T, shape (nx, ny, 2, 2)."""
+        """lambda1 e1 e1^T + lambda2 e2 e2^T, shape (nx, ny, 2, 2).
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> from otmesh import prediction
+        >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> psi = lambda x, y: x**2 + y**2  # the ring is a level set of psi
+        >>> J = prediction.predict_linear(m, psi).J
+        >>> bool(abs(J - J.swapaxes(-1, -2)).max() < 1e-12)  # symmetric, as an OT Jacobian
+        True
+        """
         E1 = self.e1[..., :, None] * self.e1[..., None, :]
         E2 = self.e2[..., :, None] * self.e2[..., None, :]
         return self.lambda1[..., None, None] * E1 + self.lambda2[..., None, None] * E2
@@ -65,6 +86,15 @@ def feature_normal(m, psi) -> np.ndarray:
         differences in x (step 1e-6 of the domain size), or its values at the mesh nodes,
         differentiated on the computational grid and mapped by the chain rule
         grad_x Psi = J^-T grad_xi Psi.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> psi = lambda x, y: x**2 + y**2  # the ring is a level set of psi
+    >>> prediction.feature_normal(m, psi).shape  # unit normals at the nodes
+    (33, 33, 2)
     """
     _need_result(m)
     if callable(psi):
@@ -96,6 +126,16 @@ def predict_linear(m, psi, theta: float | None = None) -> Prediction:
     """J~ of section 5.1: eigenvalue theta / rho(x) on grad Psi / |grad Psi|, 1 along the feature.
 
     Exact for the straight features of section 3 (there rho varies only across the feature).
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> psi = lambda x, y: x**2 + y**2  # the ring is a level set of psi
+    >>> p = prediction.predict_linear(m, psi)
+    >>> p.kind, p.J.shape
+    ('linear', (33, 33, 2, 2))
     """
     _need_result(m)
     th = m.theta if theta is None else float(theta)
@@ -120,6 +160,15 @@ def predict_curved(m, centre, radius: float, profile=None, theta: float | None =
         ``alpha=(alpha1, alpha2)`` (the paper's choice for the sinusoid).
     theta : float, optional
         theta of the whole problem (default: the mesh's), not of the disc.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> p = prediction.predict_curved(m, (0.0, 0.0), 0.25, alpha=(10, 100))
+    >>> p.kind
+    'curved'
     """
     _need_result(m)
     from . import exact
@@ -147,6 +196,15 @@ class Comparison:
     angle : degrees between the computed eigenvector nearest the predicted normal e1 and e1
     ratio_normal, ratio_tangent : computed / predicted eigenvalue, normal and tangential
     index : (i, j) of each node compared
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> c = prediction.compare(m, prediction.predict_curved(m, (0.0, 0.0), 0.25, alpha=(10, 100)))
+    >>> type(c).__name__
+    'Comparison'
     """
 
     angle: np.ndarray
@@ -158,7 +216,17 @@ class Comparison:
     prediction: Prediction
 
     def summary(self) -> dict:
-        """Median and max angle (degrees), median eigenvalue ratios, the number of nodes."""
+        """Median and max angle (degrees), median eigenvalue ratios, the number of nodes.
+
+        Examples
+        --------
+        >>> import otmesh
+        >>> from otmesh import prediction
+        >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+        >>> c = prediction.compare(m, prediction.predict_curved(m, (0.0, 0.0), 0.25, alpha=(10, 100)))
+        >>> sorted(c.summary())[:3]
+        ['max_angle_deg', 'median_abs_log_ratio_normal', 'median_angle_deg']
+        """
         if self.angle.size == 0:
             return {"nodes": 0}
         return {
@@ -181,6 +249,15 @@ def compare(m, prediction: Prediction, mask=None) -> Comparison:
     prediction : Prediction
     mask : bool array (nx, ny), optional
         Nodes to compare; default the feature's core, rho >= (max rho + min rho) / 2.
+
+    Examples
+    --------
+    >>> import otmesh
+    >>> from otmesh import prediction
+    >>> m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=33, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    >>> c = prediction.compare(m, prediction.predict_curved(m, (0.0, 0.0), 0.25, alpha=(10, 100)))
+    >>> c.summary()['nodes'] > 0
+    True
     """
     _need_result(m)
     if mask is None:

@@ -29,7 +29,14 @@ __all__ = ["LinearFeatures", "linear_features", "lattice_direction"]
 
 
 def lattice_direction(direction) -> tuple[int, int]:
-    """(p, q) as coprime integers; ValueError if it is not a lattice direction of the unit square."""
+    """(p, q) as coprime integers; ValueError if it is not a lattice direction of the unit square.
+
+    Examples
+    --------
+    >>> from otmesh.exact import lattice_direction
+    >>> lattice_direction((2, 4))  # reduced to coprime integers
+    (1, 2)
+    """
     try:
         p, q = direction
     except (TypeError, ValueError):
@@ -111,6 +118,13 @@ class LinearFeatures:
         L = 1/|(p, q)|, the period of x' = x . e1 and y' = x . e2 on the periodic square.
     theta1, theta2, theta : float
         Means of rho1 and rho2 over a period, and theta = theta1 theta2 (`theta1`).
+
+    Examples
+    --------
+    >>> from otmesh.exact import linear_features, periodic_shock
+    >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+    >>> lf  # doctest: +ELLIPSIS
+    <LinearFeatures direction=(1, 1) rho1=periodic_shock(amplitude=50, ...) rho2=1 theta1=3 theta2=1>
     """
 
     def __init__(self, rho1: Profile, rho2: Profile | None, direction):
@@ -133,19 +147,51 @@ class LinearFeatures:
 
     # -- the 1-D functions -------------------------------------------------------------------
     def R1(self, s) -> np.ndarray:
-        """R1(s) = int_0^s rho1 (any real s; R1(s + L) = R1(s) + theta1 L)."""
+        """R1(s) = int_0^s rho1 (any real s; R1(s + L) = R1(s) + theta1 L).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.R1(0.1)), 6)
+        0.807106
+        """
         return self._f1.R(s)
 
     def R2(self, s) -> np.ndarray:
-        """R2(s) = int_0^s rho2 (s itself when rho2 = 1)."""
+        """R2(s) = int_0^s rho2 (s itself when rho2 = 1).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.R2(0.1)), 6)  # rho2 = 1: the identity
+        0.1
+        """
         return np.asarray(s, dtype=np.float64) if self._f2 is None else self._f2.R(s)
 
     def R1_inv(self, v) -> np.ndarray:
-        """The inverse of R1 (monotone, exact to rounding)."""
+        """The inverse of R1 (monotone, exact to rounding).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.R1_inv(lf.R1(0.1))), 12)
+        0.1
+        """
         return self._f1.R_inv(v)
 
     def R2_inv(self, v) -> np.ndarray:
-        """The inverse of R2."""
+        """The inverse of R2.
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.R2_inv(0.1)), 12)
+        0.1
+        """
         return np.asarray(v, dtype=np.float64) if self._f2 is None else self._f2.R_inv(v)
 
     def _rho2(self, s) -> np.ndarray:
@@ -154,59 +200,140 @@ class LinearFeatures:
 
     # -- the map and its geometry --------------------------------------------------------------
     def rotated(self, xi, eta):
-        """(xi', eta') = (xi . e1, xi . e2)."""
+        """(xi', eta') = (xi . e1, xi . e2).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> [round(float(v), 6) for v in lf.rotated(0.1, 0.2)]  # (x . e1, x . e2)
+        [0.212132, 0.070711]
+        """
         xi, eta = np.broadcast_arrays(np.asarray(xi, dtype=np.float64), np.asarray(eta, dtype=np.float64))
         return xi * self.e1[0] + eta * self.e1[1], xi * self.e2[0] + eta * self.e2[1]
 
     def map(self, xi, eta):
-        """The exact mesh map x(xi) (`xstuff`, `ystuff`): returns (x, y), same shape as xi, eta."""
+        """The exact mesh map x(xi) (`xstuff`, `ystuff`): returns (x, y), same shape as xi, eta.
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> [round(float(v), 6) for v in lf.map(0.1, 0.2)]
+        [-0.036541, 0.063459]
+        """
         s, t = self.rotated(xi, eta)
         xp = self.R1_inv(self.theta1 * s)
         yp = self.R2_inv(self.theta2 * t)
         return xp * self.e1[0] + yp * self.e2[0], xp * self.e1[1] + yp * self.e2[1]
 
     def mesh(self, n=60):
-        """The image of the uniform n x n grid of nodes on [0, 1]^2 (``indexing="ij"``): (x, y)."""
+        """The image of the uniform n x n grid of nodes on [0, 1]^2 (``indexing="ij"``): (x, y).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> x, y = lf.mesh(5)
+        >>> x.shape
+        (5, 5)
+        """
         nx, ny = (n, n) if np.ndim(n) == 0 else n
         XI, ETA = np.meshgrid(np.linspace(0, 1, int(nx)), np.linspace(0, 1, int(ny)), indexing="ij")
         return self.map(XI, ETA)
 
     def rho(self, x, y) -> np.ndarray:
-        """rho(x) = rho1(x . e1) rho2(x . e2) (`rhoc`)."""
+        """rho(x) = rho1(x . e1) rho2(x . e2) (`rhoc`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.rho(0.1, 0.2)), 6)
+        1.0
+        """
         xp, yp = self.rotated(x, y)
         return self.rho1(xp) * self._rho2(yp)
 
     def eigenvalues(self, xi, eta):
-        """lambda1 = theta1/rho1(x'), lambda2 = theta2/rho2(y') at computational points (`spotty1`)."""
+        """lambda1 = theta1/rho1(x'), lambda2 = theta2/rho2(y') at computational points (`spotty1`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> [round(float(v), 6) for v in lf.eigenvalues(0.0, 0.0)]  # on the shock
+        [0.058824, 1.0]
+        """
         s, t = self.rotated(xi, eta)
         xp = self.R1_inv(self.theta1 * s)
         yp = self.R2_inv(self.theta2 * t)
         return self.theta1 / self.rho1(xp), self.theta2 / self._rho2(yp)
 
     def jacobian(self, xi, eta) -> np.ndarray:
-        """J = lambda1 e1 e1^T + lambda2 e2 e2^T (`jacex34`), shape xi.shape + (2, 2)."""
+        """J = lambda1 e1 e1^T + lambda2 e2 e2^T (`jacex34`), shape xi.shape + (2, 2).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> lf.jacobian(0.0, 0.0).shape
+        (2, 2)
+        """
         l1, l2 = self.eigenvalues(xi, eta)
         E1, E2 = np.outer(self.e1, self.e1), np.outer(self.e2, self.e2)
         return l1[..., None, None] * E1 + l2[..., None, None] * E2
 
     def metric_eigenvalues(self, xi, eta):
-        """mu1 = theta2 rho1^2/theta1, mu2 = theta1 rho2^2/theta2 (`spotty2`; = theta/lambda_i^2)."""
+        """mu1 = theta2 rho1^2/theta1, mu2 = theta1 rho2^2/theta2 (`spotty2`; = theta/lambda_i^2).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> [round(float(v), 6) for v in lf.metric_eigenvalues(0.0, 0.0)]
+        [867.0, 3.0]
+        """
         l1, l2 = self.eigenvalues(xi, eta)
         return self.theta / l1**2, self.theta / l2**2
 
     def metric(self, xi, eta) -> np.ndarray:
-        """M = mu1 e1 e1^T + mu2 e2 e2^T (`jacex35c`), shape xi.shape + (2, 2)."""
+        """M = mu1 e1 e1^T + mu2 e2 e2^T (`jacex35c`), shape xi.shape + (2, 2).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> lf.metric(0.0, 0.0).shape
+        (2, 2)
+        """
         m1, m2 = self.metric_eigenvalues(xi, eta)
         E1, E2 = np.outer(self.e1, self.e1), np.outer(self.e2, self.e2)
         return m1[..., None, None] * E1 + m2[..., None, None] * E2
 
     def skewness(self, xi, eta) -> np.ndarray:
-        """Q_s = (lambda1/lambda2 + lambda2/lambda1)/2 (`cskew`, `qske`)."""
+        """Q_s = (lambda1/lambda2 + lambda2/lambda1)/2 (`cskew`, `qske`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> round(float(lf.skewness(0.0, 0.0)), 3)
+        8.529
+        """
         l1, l2 = self.eigenvalues(xi, eta)
         return 0.5 * (l1 / l2 + l2 / l1)
 
     def density(self) -> _densities.Density:
-        """The 2-D density rho(x, y) for :func:`otmesh.solve` (built-in C++ when both factors are)."""
+        """The 2-D density rho(x, y) for :func:`otmesh.solve` (built-in C++ when both factors are).
+
+        Examples
+        --------
+        >>> from otmesh.exact import linear_features, periodic_shock
+        >>> lf = linear_features(periodic_shock(50), direction=(1, 1))
+        >>> lf.density()  # the same density for otmesh.solve
+        <otmesh density linear_shock(alpha=50, beta=50, direction=(1, 1))>
+        """
         p, q = self.direction
         parts = []
         for prof, (a, b) in ((self.rho1, (p, q)), (self.rho2, (-q, p))):

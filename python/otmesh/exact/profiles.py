@@ -23,6 +23,13 @@ class Profile:
 
     Wraps the compiled profile used by the exact solvers. ``period`` is set for periodic
     profiles (needed by :func:`otmesh.exact.linear_features`), ``params`` for the built-ins.
+
+    Examples
+    --------
+    >>> from otmesh.exact import rho_sech
+    >>> p = rho_sech(10, 100)
+    >>> float(p(0.0))
+    11.0
     """
 
     def __init__(self, core, description: str, period: float | None = None, params=None):
@@ -120,6 +127,14 @@ def from_callable(f: Callable, period: float | None = None, description: str = "
     The values are checked on every call: an array of the same length, finite and > 0, else a
     ValueError naming how many values are bad and the first of them. Exceptions raised by ``f``
     come back out unchanged.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from otmesh.exact import from_callable
+    >>> p = from_callable(lambda s: 2 + np.cos(2 * np.pi * s), period=1.0)
+    >>> float(p(0.0))
+    3.0
     """
     if not callable(f):
         raise TypeError(f"a profile must be callable, got {type(f).__name__}")
@@ -144,7 +159,14 @@ def from_callable(f: Callable, period: float | None = None, description: str = "
 
 
 def as_profile(obj, period: float | None = None) -> Profile:
-    """A :class:`Profile` from a profile, a positive number (a constant) or a callable."""
+    """A :class:`Profile` from a profile, a positive number (a constant) or a callable.
+
+    Examples
+    --------
+    >>> from otmesh.exact import as_profile
+    >>> as_profile(lambda s: 1 + 0 * s)
+    <otmesh profile <lambda>>
+    """
     if isinstance(obj, Profile):
         return obj
     if isinstance(obj, (int, float)) and not isinstance(obj, bool):

@@ -39,6 +39,13 @@ class RadialSolution:
     gamma : float
         The exact mass of f = rho - 1 inside the physical ball, d int_0^R_star (rho - 1) s^(d-1) ds
         (section 4.1's gamma, there the mass to infinity); theta = (R_star^d + gamma)/r_star^d.
+
+    Examples
+    --------
+    >>> from otmesh.exact import radial, rho_sech
+    >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+    >>> sol
+    <RadialSolution rho=rho_sech(alpha1=50, alpha2=100, a=0) dim=2 r_star=0.5 R_star=0.5 theta=3>
     """
 
     def __init__(self, rho, r_star, R_star, dim):
@@ -54,14 +61,30 @@ class RadialSolution:
 
     # -- the map -------------------------------------------------------------------------------
     def R(self, r) -> np.ndarray:
-        """R(r) for radii r >= 0 (any shape); r > r_star continues the same relation."""
+        """R(r) for radii r >= 0 (any shape); r > r_star continues the same relation.
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(float(sol.R(0.2)), 6)  # the computational radius of the physical radius 0.2
+        0.048958
+        """
         r = np.asarray(r, dtype=np.float64)
         if r.size and not (np.all(np.isfinite(r)) and r.min() >= 0):
             raise ValueError("radii r must be finite and >= 0")
         return self._core.map(np.ascontiguousarray(r.ravel())).reshape(r.shape)
 
     def cumulative(self, R) -> np.ndarray:
-        """int_0^R rho(s) s^(d-1) ds for 0 <= R <= the largest radius mapped so far."""
+        """int_0^R rho(s) s^(d-1) ds for 0 <= R <= the largest radius mapped so far.
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(float(sol.cumulative(0.2)), 6)
+        0.269832
+        """
         R = np.asarray(R, dtype=np.float64)
         return self._core.cumulative.value(np.ascontiguousarray(R.ravel())).reshape(R.shape)
 
@@ -70,6 +93,13 @@ class RadialSolution:
 
         dR/dr = theta (r/R)^(d-1) / rho(R) is the ODE `radMA` itself; at r = 0 both equal
         (theta / rho(0))^(1/d).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> [round(float(v), 4) for v in sol.eigenvalues(0.2)]  # radial, angular
+        [0.2541, 0.2448]
         """
         r = np.asarray(r, dtype=np.float64)
         R = self.R(r)
@@ -82,7 +112,15 @@ class RadialSolution:
         return lam1, lam2
 
     def skewness(self, r) -> np.ndarray:
-        """Q_s = tr(J^T J) / (d det(J^T J)^(1/d)); in 2-D (rR'/R + R/(rR'))/2 (`2dqs`)."""
+        """Q_s = tr(J^T J) / (d det(J^T J)^(1/d)); in 2-D (rR'/R + R/(rR'))/2 (`2dqs`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(float(sol.skewness(0.2)), 4)
+        1.0007
+        """
         l1, l2 = self.eigenvalues(r)
         d = self.dim
         return (l1**2 + (d - 1) * l2**2) / (d * (l1 * l2 ** (d - 1)) ** (2.0 / d))
@@ -105,6 +143,13 @@ class RadialSolution:
         -------
         dict with ``qs``, ``R``, ``r`` (the computational radius) and ``stretch`` =
         lambda1/lambda2 there (> 1: stretched radially).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(sol.qs_max()['qs'], 4)
+        6.5082
         """
         Rm = self.R_star if R_max is None else _checks.positive(R_max, "R_max")
         if Rm > self._core.cumulative.end:
@@ -143,7 +188,15 @@ class RadialSolution:
 
     def eigenvalues_of_R(self, R):
         """(lambda1, lambda2) at physical radius R, without inverting: lambda1/lambda2 = d C(R) /
-        (rho(R) R^d) and lambda1 lambda2^(d-1) = theta / rho(R) (`eigvalgen`)."""
+        (rho(R) R^d) and lambda1 lambda2^(d-1) = theta / rho(R) (`eigvalgen`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> [round(float(v), 4) for v in sol.eigenvalues_of_R(0.1)]
+        [0.4922, 0.2771]
+        """
         R = np.asarray(R, dtype=np.float64)
         if R.size and R.max() > self._core.cumulative.end:
             self.R(np.array([self.r_star * 2.0 * R.max() / self.R_star]))
@@ -158,7 +211,17 @@ class RadialSolution:
             raise ValueError(f"{what} is defined here for dim = 2 (this solution has dim = {self.dim})")
 
     def map(self, xi, eta, centre=(0.0, 0.0)):
-        """x = centre + (R(r)/r) (xi - centre) for computational points (xi, eta): returns (x, y)."""
+        """x = centre + (R(r)/r) (xi - centre) for computational points (xi, eta): returns (x, y).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> import numpy as np
+        >>> x, y = sol.map(np.array([0.1]), np.array([0.0]))
+        >>> round(float(x[0]), 6), float(y[0])
+        (0.024267, 0.0)
+        """
         self._need_2d("map")
         cx, cy = (float(v) for v in centre)
         xi, eta = np.broadcast_arrays(np.asarray(xi, dtype=np.float64), np.asarray(eta, dtype=np.float64))
@@ -169,7 +232,16 @@ class RadialSolution:
 
     def mesh(self, n=60, half_width=None):
         """The image of a uniform n x n grid on [-w, w]^2, w = r_star by default (the "leaf-like"
-        meshes of section 4.3, Figs. meshapprox_0, meshapprox_025): (x, y), ``indexing="ij"``."""
+        meshes of section 4.3, Figs. meshapprox_0, meshapprox_025): (x, y), ``indexing="ij"``.
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> x, y = sol.mesh(5)
+        >>> x.shape
+        (5, 5)
+        """
         self._need_2d("mesh")
         w = self.r_star if half_width is None else _checks.positive(half_width, "half_width")
         g = np.linspace(-w, w, int(n))
@@ -177,7 +249,16 @@ class RadialSolution:
         return self.map(XI, ETA)
 
     def jacobian(self, xi, eta) -> np.ndarray:
-        """J = lambda1 e1 e1^T + lambda2 e2 e2^T with e1 = xi/r (`eigvecgen`); shape (..., 2, 2)."""
+        """J = lambda1 e1 e1^T + lambda2 e2 e2^T with e1 = xi/r (`eigvecgen`); shape (..., 2, 2).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> import numpy as np
+        >>> sol.jacobian(np.array([0.1]), np.array([0.0])).shape
+        (1, 2, 2)
+        """
         self._need_2d("jacobian")
         xi, eta = np.broadcast_arrays(np.asarray(xi, dtype=np.float64), np.asarray(eta, dtype=np.float64))
         r = np.hypot(xi, eta)
@@ -192,24 +273,58 @@ class RadialSolution:
         return J
 
     def metric(self, xi, eta) -> np.ndarray:
-        """M = theta J^-T J^-1: eigenvalues theta/R'^2, theta/psi^2 on e1, e2 (`MT41`)."""
+        """M = theta J^-T J^-1: eigenvalues theta/R'^2, theta/psi^2 on e1, e2 (`MT41`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> import numpy as np
+        >>> sol.metric(np.array([0.1]), np.array([0.0])).shape
+        (1, 2, 2)
+        """
         J = self.jacobian(xi, eta)
         Ji = np.linalg.inv(J)
         return self.theta * np.swapaxes(Ji, -1, -2) @ Ji
 
     # -- section 4.1's asymptotics and boundary values (with the exact gamma) --------------------
     def inner_R(self, r):
-        """Inner region R << a: R ~ sqrt(theta) r (`innerc`; rho ~ 1 there)."""
+        """Inner region R << a: R ~ sqrt(theta) r (`innerc`; rho ~ 1 there).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(float(sol.inner_R(0.1)), 6)  # the small-r asymptote
+        0.173205
+        """
         return np.sqrt(self.theta) * np.asarray(r, dtype=np.float64)
 
     def outer_R(self, r):
-        """Outer region R >> a: R ~ (theta r^d - gamma)^(1/d) (`bigmesh` and its n-D form)."""
+        """Outer region R >> a: R ~ (theta r^d - gamma)^(1/d) (`bigmesh` and its n-D form).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> round(float(sol.outer_R(0.45)), 6)  # the large-r asymptote
+        0.327872
+        """
         r = np.asarray(r, dtype=np.float64)
         v = self.theta * r**self.dim - self.gamma
         return np.where(v >= 0, np.abs(v), np.nan) ** (1.0 / self.dim)  # NaN where it has no root
 
     def outer_eigenvalues(self, r):
-        """lambda1 ~ sqrt(theta)/sqrt(1 - g), lambda2 ~ sqrt(theta) sqrt(1 - g), g = gamma/(theta r^2) (`lameqn`)."""
+        """lambda1 ~ sqrt(theta)/sqrt(1 - g), lambda2 ~ sqrt(theta) sqrt(1 - g), g = gamma/(theta r^2) (`lameqn`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> lam = sol.outer_eigenvalues(0.45)
+        >>> len(lam)
+        2
+        """
         self._need_2d("outer_eigenvalues")
         r = np.asarray(r, dtype=np.float64)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -217,7 +332,16 @@ class RadialSolution:
         return np.sqrt(self.theta) / w, np.sqrt(self.theta) * w
 
     def outer_skewness(self, r):
-        """Q_s ~ (1/(1 - g) + 1 - g)/2, g = gamma/(theta r^2) (`radskew`)."""
+        """Q_s ~ (1/(1 - g) + 1 - g)/2, g = gamma/(theta r^2) (`radskew`).
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> import math
+        >>> math.isfinite(float(sol.outer_skewness(0.45)))
+        True
+        """
         self._need_2d("outer_skewness")
         r = np.asarray(r, dtype=np.float64)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -231,6 +355,13 @@ class RadialSolution:
         ``lambda2`` = R*/r*, ``qs`` from `boundskew`, and ``qs_thet`` = (theta + 1/theta)/2 from
         `boundthet` (the case r* = R*). They assume rho(R*) = 1; compare with the exact
         :meth:`eigenvalues` at r_star.
+
+        Examples
+        --------
+        >>> from otmesh.exact import radial, rho_sech
+        >>> sol = radial(rho_sech(50, 100, 0.0))  # the blow-up density, theta = 3
+        >>> {k: round(v, 6) for k, v in sol.boundary_values().items()}
+        {'theta': 3.0, 'lambda1': 3.0, 'lambda2': 1.0, 'qs': 1.666667, 'qs_thet': 1.666667}
         """
         self._need_2d("boundary_values")
         rs, Rs, g = self.r_star, self.R_star, self.gamma
@@ -256,6 +387,13 @@ def radial_with_theta(rho, theta: float, R_star: float, dim: int = 2) -> RadialS
     r_star follows from `radMA2nd` at the boundary: theta r_star^d / d = int_0^R_star rho s^(d-1).
     This is the local model of section 5.1 for a curved feature, where theta is that of the whole
     (non-radial) problem rather than of the ball.
+
+    Examples
+    --------
+    >>> from otmesh.exact import radial_with_theta, rho_sech
+    >>> sol = radial_with_theta(rho_sech(50, 100, 0.0), 3.0, 0.5)
+    >>> round(sol.r_star, 9)  # the physical radius that theta = 3 gives
+    0.5
     """
     th = _checks.positive(theta, "theta")
     probe = RadialSolution(rho, 1.0, R_star, dim)
