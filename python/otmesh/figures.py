@@ -18,7 +18,7 @@ from . import analysis, densities, exact, plotting
 from .examples import sinusoid_example
 from .solver import solve
 
-__all__ = ["FIGURES", "make_figures"]
+__all__ = ["CAPTIONS", "FIGURES", "Solves", "make_figures", "render"]
 
 SQUARE = ((-0.5, 0.5), (-0.5, 0.5))
 
@@ -432,8 +432,20 @@ FIGURES: dict[str, Callable] = {
 }
 
 
-class _Cache:
-    """Solves shared between figures (each is computed once)."""
+class Solves:
+    """Solves shared between figures (each is computed once): pass one to :func:`render` for
+    several figures of the same mesh.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from otmesh.figures import Solves, render
+    >>> solves = Solves()
+    >>> figs = [render(label, solves)[0] for label in ("shocke1", "shocke3")]  # one solve
+    >>> len(figs)
+    2
+    """
 
     def __init__(self):
         self._d = {}
@@ -444,15 +456,51 @@ class _Cache:
         return self._d[key]
 
     def ring(self):
+        """The ring (10, 200, 0.25) on 60 x 60 nodes (Figs. meshapprox_025, ringmesh3PMA).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> solves.ring() is solves.ring()  # solved once
+        True
+        """
         return self._get("ring", lambda: solve(densities.ring(10, 200, 0.25), n=60, domain=SQUARE))
 
     def blowup(self):
+        """The blow-up (50, 100) on 60 x 60 nodes (Figs. meshapprox_0, blowupPMA).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> solves.blowup().converged
+        True
+        """
         return self._get("blowup", lambda: solve(densities.blowup(50, 100), n=60, domain=SQUARE))
 
     def shock1(self):
+        """The single shock of section 3.2.1, exactly (Figs. R1, shocke1).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> round(solves.shock1().theta, 12)
+        3.0
+        """
         return self._get("s1", lambda: exact.linear_features(exact.periodic_shock(50.0), direction=(1, 1)))
 
     def shocks2(self):
+        """The two shocks of section 3.2.2, exactly (Fig. shocke3).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> solves.shocks2().direction
+        (1, 1)
+        """
         return self._get(
             "s2",
             lambda: exact.linear_features(
@@ -461,12 +509,32 @@ class _Cache:
         )
 
     def bl(self):
+        """Section 5.2's Buckley-Leverett run with the paper's settings to t = 0.44 (Figs. blmesh,
+        blmesh2, BL_lin_zoom).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> run = solves.bl()  # doctest: +SKIP
+        >>> run.t  # doctest: +SKIP
+        0.44
+        """
         from . import buckley_leverett
 
         run = buckley_leverett.run
         return self._get("bl", lambda: run(80, 0.44, True, snapshot_times=(0.4, 0.44), **buckley_leverett.PAPER))
 
     def sinusoid(self, a1, a2):
+        """Section 5.1's Example 1 (Figs. mesh6, metrics_example6b, sinemesh, qs_sin).
+
+        Examples
+        --------
+        >>> from otmesh.figures import Solves
+        >>> solves = Solves()
+        >>> solves.sinusoid(50.0, 50.0)['m'].converged
+        True
+        """
         return self._get(("sin", a1, a2), lambda: sinusoid_example(a1, a2, n=60))
 
 
@@ -479,6 +547,40 @@ def _fmt(v, depth=0):
     if isinstance(v, float):
         return f"{v:.6g}"
     return str(v)
+
+
+def render(label: str, cache=None):
+    """One of the paper's figures as a matplotlib figure, with the numbers measured on it.
+
+    Parameters
+    ----------
+    label : str
+        The figure's LaTeX label (``FIGURES`` lists them; ``CAPTIONS`` has their captions).
+    cache : Solves, optional
+        Shares solves between calls (as :func:`make_figures` does); default a new one.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, dict)
+        The figure and its measured numbers.
+
+    Raises
+    ------
+    ValueError
+        An unknown label.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from otmesh.figures import render
+    >>> fig, numbers = render("R1")
+    >>> type(fig).__name__, len(numbers) > 0
+    ('Figure', True)
+    """
+    if label not in FIGURES:
+        raise ValueError(f"figure {label!r} not recognised; choose from {list(FIGURES)}")
+    return FIGURES[label](cache if cache is not None else Solves())
 
 
 def make_figures(out: str, only: list | None = None, log=print, dpi: int = 110) -> dict:
@@ -518,7 +620,7 @@ def make_figures(out: str, only: list | None = None, log=print, dpi: int = 110) 
     if unknown:
         raise ValueError(f"figure(s) {unknown} not recognised; choose from {list(FIGURES)}")
     os.makedirs(out, exist_ok=True)
-    cache = _Cache()
+    cache = Solves()
     done = {}
     t_all = time.perf_counter()
     for k, label in enumerate(labels, 1):
