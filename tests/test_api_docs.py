@@ -5,6 +5,8 @@ tests/test_docs.py runs the examples as doctests."""
 import importlib
 import inspect
 
+import pytest
+
 MODULES = [
     "otmesh",
     "otmesh.analysis",
@@ -61,3 +63,31 @@ def test_every_public_item_has_an_examples_section():
     without = sorted(k for k, d in api.items() if "Examples" not in d)
     assert len(api) > 150
     assert not without, f"public items without an Examples section: {without}"
+
+
+def missing_sections() -> dict:
+    """name -> numpydoc's codes among PR01 (a parameter not documented), PR02 (a documented
+    parameter that does not exist) and RT01 (no Returns section) for every public item."""
+    import dataclasses
+
+    from numpydoc.validate import validate
+
+    out = {}
+    for name in public_api():
+        obj = validate(name)  # (results and exceptions are made by otmesh, not by users: their
+        if obj["type"] == "type":  # constructors' fields are documented as attributes instead)
+            mod, _, attr = name.rpartition(".")
+            cls = getattr(importlib.import_module(mod), attr, None)
+            if cls is not None and (dataclasses.is_dataclass(cls) or issubclass(cls, Exception)):
+                continue
+        codes = sorted({c for c, _ in obj["errors"] if c in ("PR01", "PR02", "RT01")})
+        if codes:
+            out[name] = codes
+    return out
+
+
+def test_every_parameter_and_return_value_is_documented():
+    # numpydoc's own validator on every public function, method and user-made class
+    pytest.importorskip("numpydoc")
+    missing = missing_sections()
+    assert not missing, f"undocumented parameters or no Returns section: {missing}"

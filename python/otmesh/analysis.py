@@ -71,6 +71,13 @@ class Axes:
     sigma1, sigma2, sigma3, u1, u2, u3 : numpy.ndarray
         The same one at a time (u_k of shape (..., d)); sigma3 and u3 in 3-D only.
 
+    Parameters
+    ----------
+    sigma : numpy.ndarray
+        Singular values, shape (..., d), largest first.
+    u : numpy.ndarray
+        Left singular vectors as columns, shape (..., d, d).
+
     Examples
     --------
     >>> import otmesh
@@ -109,6 +116,16 @@ def jacobian(m) -> np.ndarray:
     J[i, j] = [[x_xi, x_eta], [y_xi, y_eta]] at node (i, j) (3-D likewise), from the same
     second-order finite differences the solver uses. For an optimal-transport map J is symmetric
     (it is the Hessian of the convex potential P).
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (*shape, d, d).
 
     Examples
     --------
@@ -227,6 +244,18 @@ def metric_tensor(m, theta=None) -> np.ndarray:
     ``theta`` defaults to the mesh's theta (needed when a bare Jacobian is passed). Shape
     (..., d, d); NaN where det J <= 0.
 
+    Parameters
+    ----------
+    m : Mesh, (x, y[, z]) or numpy.ndarray
+        A mesh, its node arrays, or Jacobians of shape (..., d, d).
+    theta : float, optional
+        The scale (default the mesh's theta).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (..., d, d), symmetric positive definite.
+
     Examples
     --------
     >>> import numpy as np
@@ -266,6 +295,16 @@ def skewness(m) -> np.ndarray:
     the mesh is locally isotropic; in 2-D (sigma1/sigma2 + sigma2/sigma1)/2. NaN (with a warning)
     where det J <= 0.
 
+    Parameters
+    ----------
+    m : Mesh, (x, y[, z]) or numpy.ndarray
+        A mesh, its node arrays, or Jacobians of shape (..., d, d).
+
+    Returns
+    -------
+    numpy.ndarray
+        Q_s at every node (>= 1; 1 where the cell is a scaled rotation).
+
     Examples
     --------
     >>> import numpy as np
@@ -292,6 +331,11 @@ def alignment(m, M) -> np.ndarray:
     M : array (d, d) or (..., d, d), or callable M(x, y[, z]) -> (..., d, d) (Mesh only)
         A symmetric positive definite metric, e.g. the mesh's own :func:`metric_tensor`
         (which gives Q_a = 1) or one of `eqal5`, `eqal6`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Q_a at every node (>= 1).
 
     Examples
     --------
@@ -321,6 +365,16 @@ def equidistribution_error(m) -> np.ndarray:
 
     Zero for an exact optimal-transport map; O(h^2) for a converged solve.
 
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per node (0 for an exact equidistributing map).
+
     Examples
     --------
     >>> import otmesh
@@ -344,6 +398,16 @@ def cell_equidistribution_error(m) -> np.ndarray:
     :func:`equidistribution_error` is constant (theta_h / theta - 1, the discrete equation
     holds there exactly); per cell it carries where the mesh is under-resolved. O(h^2) for a
     smooth density. Shape (nx - 1, ny - 1[, nz - 1]).
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per cell.
 
     Examples
     --------
@@ -412,6 +476,16 @@ def cell_areas(m) -> np.ndarray:
     The exact integral of det of each cell's bilinear (trilinear) map; for a quadrilateral, half
     the cross product of the diagonals.
 
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (nx-1, ny-1[, nz-1]).
+
     Examples
     --------
     >>> import numpy as np
@@ -436,6 +510,16 @@ def corner_jacobians(m) -> np.ndarray:
     cell is valid when all are positive: a convex, positively oriented quadrilateral, or a
     hexahedron whose corners all keep their orientation (the usual finite-element test). A
     quadrilateral with positive area can still fail it (a corner triangle inverted).
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (nx-1, ny-1[, nz-1]).
 
     Examples
     --------
@@ -468,6 +552,16 @@ def min_angles(m) -> np.ndarray:
     edges, signed by orientation, so a corner turning the wrong way (a tangled or non-convex cell)
     counts as a reflex angle (> 180) and the cell's other angles shrink. 3-D: the smallest angle
     between two of the three edges that meet at a corner, over the 8 corners.
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Degrees, shape (nx-1, ny-1[, nz-1]).
 
     Examples
     --------
@@ -505,6 +599,16 @@ def aspect_ratios(m) -> np.ndarray:
     """sigma_max / sigma_min of each cell's Jacobian at its centre (the multilinear map's), shape (nx-1, ny-1[, nz-1]).
 
     1 for a square (cube) cell; the element's anisotropy. NaN for degenerate cells.
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (nx-1, ny-1[, nz-1]), >= 1.
 
     Examples
     --------
@@ -557,6 +661,11 @@ def summary(m) -> dict:
         ``aspect_ratio`` (cells), each a dict with min, max, mean, worst (index) and nan
         (count); ``tangled_cells`` (cells with a corner Jacobian <= 0: not valid),
         ``tangled_nodes`` (det J <= 0) and ``theta``.
+
+    Parameters
+    ----------
+    m : Mesh or (x, y[, z])
+        A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
 
     Examples
     --------

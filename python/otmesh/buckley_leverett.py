@@ -52,6 +52,16 @@ PAPER: dict[str, Any] = {"alpha": 1.0, "max_compression": math.inf, "eps": 1.0, 
 def initial_condition(x, y):
     """u = 1 inside the disc of radius sqrt(1/18) about (0.5, 0.5), 0 outside.
 
+    Parameters
+    ----------
+    x, y : array_like
+        Coordinates.
+
+    Returns
+    -------
+    numpy.ndarray
+        u0 at the points.
+
     Examples
     --------
     >>> from otmesh import buckley_leverett as bl
@@ -113,6 +123,16 @@ class BLResult:
     def save(self, path) -> str:
         """``.npz`` with x, y, u, t (and the run's figures); numpy.load reads it.
 
+        Parameters
+        ----------
+        path : str or path-like
+            The file (``.npz`` is added if missing).
+
+        Returns
+        -------
+        str
+            The path written.
+
         Examples
         --------
         >>> from otmesh import buckley_leverett as bl
@@ -146,6 +166,20 @@ def ceiling(rho, top: float, sharpness: float = 4.0) -> np.ndarray:
 
     About rho where rho << top, about top where rho >> top, never above top, and smooth (a hard
     min(rho, top) has a kink that stalls Newton's method in the initial Monge-Ampere solve).
+
+    Parameters
+    ----------
+    rho : array_like
+        Monitor values (> 0).
+    top : float
+        The ceiling (``math.inf``: none).
+    sharpness : float
+        p: how closely the ceiling follows min(rho, top).
+
+    Returns
+    -------
+    numpy.ndarray
+        The bounded monitor, of rho's shape.
 
     Examples
     --------
@@ -235,6 +269,13 @@ def run(
         Times at which to keep a copy of (x, y, u) in ``result.snapshots``.
     progress : callable, optional
         progress(t, t_end, steps) after every step.
+    max_pma_substeps : int
+        A PMA step that would tangle the mesh is split into up to this many substeps.
+
+    Returns
+    -------
+    BLResult
+        The final state and the run's figures.
 
     Raises
     ------
@@ -377,6 +418,16 @@ def reference_function(reference: BLResult) -> Callable:
     """The bilinear interpolant of a uniform-grid run's cell averages (at the cell centres; the
     values of the edge cells held to the walls): a second-order accurate u(x, y) of the reference.
 
+    Parameters
+    ----------
+    reference : BLResult
+        A uniform-mesh run.
+
+    Returns
+    -------
+    callable
+        u(x, y) on arrays.
+
     Examples
     --------
     >>> from otmesh import buckley_leverett as bl
@@ -408,6 +459,18 @@ def reference_averages(result: BLResult, reference: BLResult) -> np.ndarray:
     uniform grid nested in the reference's, otherwise q x q midpoint quadrature in each cell of the
     reference's bilinear interpolant (:func:`reference_function`), q chosen so the points are at
     most one reference cell apart in the largest cell.
+
+    Parameters
+    ----------
+    result : BLResult
+        The run whose cells to average over.
+    reference : BLResult
+        A finer uniform run.
+
+    Returns
+    -------
+    numpy.ndarray
+        One average per cell of ``result``.
 
     Examples
     --------
@@ -455,6 +518,11 @@ def l1_error(result: BLResult, reference: BLResult, kind: str = "average") -> fl
         constant result against the reference at the reference's cell centroids (exact point
         location), which adds the first-order error of representing u by constants on the
         result's cells.
+
+    Returns
+    -------
+    float
+        The L1 distance.
 
     Examples
     --------

@@ -284,6 +284,11 @@ def _nested_sizes(grid, opt):
 def build_parser() -> argparse.ArgumentParser:
     """The ``otmesh`` command's argument parser (sub-commands mesh, tables, figures, bl).
 
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+
     Examples
     --------
     >>> from otmesh.cli import build_parser
@@ -545,6 +550,16 @@ def main(argv=None) -> int:
     """Run the ``otmesh`` command with ``argv`` (default: the process's arguments); returns the
     exit status (0 on success, 2 for a usage error, 1 when the work failed, with the reason on
     stderr).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after ``otmesh`` (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status.
 
     Examples
     --------

@@ -27,6 +27,20 @@ def cell_averages(f, x, y, q: int = 8) -> np.ndarray:
 
     f is called once per quadrature point with arrays of the cells' shape.
 
+    Parameters
+    ----------
+    f : callable
+        f(x, y) on arrays.
+    x, y : numpy.ndarray
+        The nodes, shape (nx, ny).
+    q : int
+        Points per axis in each cell.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (nx-1, ny-1).
+
     Examples
     --------
     >>> import numpy as np
@@ -70,6 +84,8 @@ class ConservationLaw:
         Fraction (0, 1] of the monotone step bound used by :meth:`max_dt` (default 0.9).
     second_order : bool
         False: the first-order (monotone) scheme alone.
+    domain : ((x0, x1), (y0, y1))
+        The rectangle (default the unit square); its boundary is fixed.
 
     Examples
     --------
@@ -127,6 +143,11 @@ class ConservationLaw:
 
     def set_mesh(self, x, y) -> None:
         """Put the (unchanged) state on new nodes without remapping (e.g. before the first step).
+
+        Parameters
+        ----------
+        x, y : numpy.ndarray
+            The nodes, shape (n+1, n+1) (no remap: u keeps its values).
 
         Examples
         --------
@@ -209,6 +230,11 @@ class ConservationLaw:
     def mass(self) -> float:
         """sum u |K|.
 
+        Returns
+        -------
+        float
+            sum of u |K| over the cells.
+
         Examples
         --------
         >>> import numpy as np
@@ -239,6 +265,11 @@ class ConservationLaw:
     def max_dt(self) -> float:
         """The largest step the scheme takes on the current mesh and state (cfl times the bound).
 
+        Returns
+        -------
+        float
+            The largest step :meth:`step` accepts.
+
         Examples
         --------
         >>> import numpy as np
@@ -252,6 +283,11 @@ class ConservationLaw:
 
     def node_gradient(self):
         """grad u at the nodes (average of the adjacent cells' least-squares gradients).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ux, uy at the nodes.
 
         Examples
         --------
@@ -268,6 +304,16 @@ class ConservationLaw:
     def monitor(self, alpha: float = 1.0) -> np.ndarray:
         """The arc-length monitor sqrt(1 + alpha |grad u|^2) of the current u at the nodes: a
         ready-made density for :meth:`otmesh.moving.PMA.step`.
+
+        Parameters
+        ----------
+        alpha : float
+            The monitor's alpha.
+
+        Returns
+        -------
+        numpy.ndarray
+            Node values, shape (n+1, n+1).
 
         Examples
         --------
@@ -286,6 +332,16 @@ class ConservationLaw:
     # -- time stepping ------------------------------------------------------------------------
     def step(self, dt: float) -> dict:
         """Advance by dt on the current mesh; MovingMeshError if dt exceeds max_dt() (state kept).
+
+        Parameters
+        ----------
+        dt : float
+            The step, at most :meth:`max_dt`.
+
+        Returns
+        -------
+        dict
+            dt, max_dt, boundary_mass, min_u, max_u.
 
         Examples
         --------
@@ -309,6 +365,16 @@ class ConservationLaw:
     def remap(self, x, y) -> int:
         """Move the mesh to the nodes (x, y), carrying u conservatively; returns the substeps used.
         MovingMeshError if the new mesh has a non-positive cell (state kept).
+
+        Parameters
+        ----------
+        x, y : numpy.ndarray
+            The new nodes, shape (n+1, n+1), on the same domain.
+
+        Returns
+        -------
+        int
+            The substeps used.
 
         Examples
         --------

@@ -56,6 +56,13 @@ class Density:
         The number of coordinates it takes, or None for a density defined in any dimension
         (:func:`constant`, a :func:`ring` centred at the origin by default).
 
+    Parameters
+    ----------
+    core : object
+        The compiled density (one per dimension) behind it.
+    description : str
+        What ``repr`` shows.
+
     Examples
     --------
     >>> import numpy as np, otmesh
@@ -90,6 +97,16 @@ class Density:
     def core_for(self, dim: int):
         """The compiled density for points of ``dim`` coordinates (TypeError if it takes another number).
 
+        Parameters
+        ----------
+        dim : int
+            2 or 3.
+
+        Returns
+        -------
+        object
+            The compiled density the solver evaluates.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -116,6 +133,16 @@ class Density:
 
     def gradient(self, *coords) -> tuple[np.ndarray, ...]:
         """The partial derivatives (d rho/dx, d rho/dy[, d rho/dz]) at the points.
+
+        Parameters
+        ----------
+        *coords : numpy.ndarray
+            x, y[, z] of the same shape.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            The partial derivatives, each of that shape.
 
         Examples
         --------
@@ -145,6 +172,16 @@ def _above_minus_one(value, name):
 def constant(value: float = 1.0) -> Density:
     """rho = value everywhere, in any dimension (the optimal map is the identity).
 
+    Parameters
+    ----------
+    value : float
+        The constant (> 0).
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
     Examples
     --------
     >>> float(constant(2.0)(0.3, 0.4))
@@ -171,6 +208,11 @@ def ring(alpha1: float, alpha2: float, a: float = 0.0, centre=None) -> Density:
         Centre of the feature; its length fixes the dimension. By default the origin, in
         whatever dimension the density is used.
 
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
     Examples
     --------
     >>> rho = ring(alpha1=10, alpha2=200, a=0.25)
@@ -187,6 +229,20 @@ def ring(alpha1: float, alpha2: float, a: float = 0.0, centre=None) -> Density:
 
 def blowup(alpha1: float, alpha2: float, centre=None) -> Density:
     """The blow-up density: :func:`ring` with a = 0 (section 4.2.1).
+
+    Parameters
+    ----------
+    alpha1 : float
+        Height (> -1).
+    alpha2 : float
+        Sharpness (> 0).
+    centre : tuple of float, optional
+        The centre (default the origin), one value per axis.
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
     Examples
     --------
@@ -244,6 +300,11 @@ def linear_shock(
     period : float or tuple, optional
         Periods (Lx, Ly[, Lz]) of the domain (default 1 on every axis).
 
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
     Examples
     --------
     >>> rho = linear_shock(50, direction=(1, 1, 0))
@@ -271,6 +332,22 @@ def front(alpha: float, beta: float, normal=(1.0, 0.0), offset: float = 0.0) -> 
     normal (1, 0) and offset 1/2 its mesh is the exact 1-D map
     x + (alpha/beta)(tanh(beta(x - 1/2)) + tanh(beta/2)) = theta xi; a :func:`product` of fronts
     along the axes is a separable density whose map is one such 1-D map per axis.
+
+    Parameters
+    ----------
+    alpha : float
+        Height (> -1).
+    beta : float
+        Sharpness: the width is about 1 / beta.
+    normal : tuple of float
+        The front's normal (normalised).
+    offset : float
+        The front is normal . x = offset.
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
     Examples
     --------
@@ -304,6 +381,26 @@ def sinusoid(
 
     The defaults give the paper's Psi = y - 0.2 sin(2 pi (x + 0.5)).
 
+    Parameters
+    ----------
+    alpha1 : float
+        Height (> -1).
+    alpha2 : float
+        Sharpness.
+    amplitude : float
+        Amplitude of the sine curve the feature follows.
+    period : float
+        Its period in x.
+    shift : float
+        Its phase shift in x.
+    y0 : float
+        Its mean height.
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
     Examples
     --------
     >>> import numpy as np, otmesh
@@ -330,6 +427,16 @@ def product(*factors) -> Density:
     Each factor is a density or a callable; factors with a dimension must agree on it. A product
     of :func:`front` densities with normals along the axes is separable: its map is the 1-D
     equidistribution of each factor along its own axis.
+
+    Parameters
+    ----------
+    *factors : Density or callable
+        The factors (of the same dimension).
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
     Examples
     --------
@@ -390,6 +497,11 @@ def sampled(values, domain, periodic=False) -> Density:
     Between samples rho is exp of the tensor-product cubic convolution (Keys, a = -1/2) of
     log(values): C1, third-order accurate, equal to the samples at the nodes and positive
     everywhere. Points outside a non-periodic box take the value at the nearest boundary point.
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
     Examples
     --------
@@ -455,6 +567,17 @@ class CallableDensity(Density):
     a whole grid's extent, or 1 for a single point), in the same single call of ``f`` on a stacked
     array. The dimension is ``dim`` if given, else the number of arguments ``f`` takes.
 
+    Parameters
+    ----------
+    f : callable
+        rho(x, y[, z]) on coordinate arrays (vectorised).
+    gradient : callable, optional
+        Its gradient as a tuple of arrays; default central differences.
+    dim : int, optional
+        The dimension (default: from the number of arguments of f).
+    description : str
+        What ``repr`` shows.
+
     Examples
     --------
     >>> import numpy as np, otmesh
@@ -496,6 +619,16 @@ class CallableDensity(Density):
 
     def core_for(self, dim: int):
         """The compiled density for points of ``dim`` coordinates (TypeError if f takes another number).
+
+        Parameters
+        ----------
+        dim : int
+            2 or 3.
+
+        Returns
+        -------
+        object
+            The compiled density, which calls f in batches.
 
         Examples
         --------
@@ -572,6 +705,20 @@ class CallableDensity(Density):
 def from_callable(f: Callable, gradient: Callable | None = None, dim: int | None = None) -> Density:
     """Wrap ``f(x, y)`` or ``f(x, y, z)`` (and optionally its gradient) as a density.
 
+    Parameters
+    ----------
+    f : callable
+        rho(x, y[, z]) on coordinate arrays, vectorised, finite and > 0.
+    gradient : callable, optional
+        Its gradient (a tuple of arrays); default central differences.
+    dim : int, optional
+        The dimension (default from the number of arguments of f).
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
     Examples
     --------
     >>> import numpy as np
@@ -584,6 +731,16 @@ def from_callable(f: Callable, gradient: Callable | None = None, dim: int | None
 
 def as_density(obj) -> Density:
     """An otmesh density for ``obj`` (a density, or a callable f(x, y) / f(x, y, z)).
+
+    Parameters
+    ----------
+    obj : Density or callable
+        A density, or rho(x, y[, z]) on arrays.
+
+    Returns
+    -------
+    Density
+        For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
     Examples
     --------

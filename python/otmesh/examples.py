@@ -17,6 +17,18 @@ __all__ = ["sinusoid_psi", "sinusoid_example"]
 def sinusoid_psi(x, y, amplitude=0.2):
     """Psi = y - amplitude sin(2 pi (x + 0.5)) (`sin`).
 
+    Parameters
+    ----------
+    x, y : array_like
+        Coordinates.
+    amplitude : float
+        The sine's amplitude.
+
+    Returns
+    -------
+    numpy.ndarray
+        Psi at the points (the feature is Psi = 0).
+
     Examples
     --------
     >>> from otmesh.examples import sinusoid_psi

@@ -458,6 +458,11 @@ class Solves:
     def ring(self):
         """The ring (10, 200, 0.25) on 60 x 60 nodes (Figs. meshapprox_025, ringmesh3PMA).
 
+        Returns
+        -------
+        MeshResult
+            Computed on the first call, then kept.
+
         Examples
         --------
         >>> from otmesh.figures import Solves
@@ -469,6 +474,11 @@ class Solves:
 
     def blowup(self):
         """The blow-up (50, 100) on 60 x 60 nodes (Figs. meshapprox_0, blowupPMA).
+
+        Returns
+        -------
+        MeshResult
+            Computed on the first call, then kept.
 
         Examples
         --------
@@ -482,6 +492,11 @@ class Solves:
     def shock1(self):
         """The single shock of section 3.2.1, exactly (Figs. R1, shocke1).
 
+        Returns
+        -------
+        LinearFeatures
+            Computed on the first call, then kept.
+
         Examples
         --------
         >>> from otmesh.figures import Solves
@@ -493,6 +508,11 @@ class Solves:
 
     def shocks2(self):
         """The two shocks of section 3.2.2, exactly (Fig. shocke3).
+
+        Returns
+        -------
+        LinearFeatures
+            Computed on the first call, then kept.
 
         Examples
         --------
@@ -512,6 +532,11 @@ class Solves:
         """Section 5.2's Buckley-Leverett run with the paper's settings to t = 0.44 (Figs. blmesh,
         blmesh2, BL_lin_zoom).
 
+        Returns
+        -------
+        BLResult
+            Computed on the first call, then kept.
+
         Examples
         --------
         >>> from otmesh.figures import Solves
@@ -527,6 +552,16 @@ class Solves:
 
     def sinusoid(self, a1, a2):
         """Section 5.1's Example 1 (Figs. mesh6, metrics_example6b, sinemesh, qs_sin).
+
+        Parameters
+        ----------
+        a1, a2 : float
+            The density's height and sharpness.
+
+        Returns
+        -------
+        dict
+            As :func:`otmesh.examples.sinusoid_example` returns.
 
         Examples
         --------

@@ -32,6 +32,18 @@ def save_npz(result, path) -> str:
     min_cell_area; strings: bc (one name per axis), status. ``numpy.load`` reads it back with
     ``allow_pickle=False``. Returns the path written.
 
+    Parameters
+    ----------
+    result : Mesh
+        A mesh (from :func:`otmesh.solve`, PMA's ``as_result``, ...).
+    path : str or path-like
+        The file (``.npz`` is added if missing).
+
+    Returns
+    -------
+    str
+        The path written.
+
     Examples
     --------
     >>> import os, tempfile, otmesh
@@ -78,6 +90,16 @@ def load_npz(path) -> dict:
     ValueError
         The file is not an .npz archive (numpy's zip of arrays), or one of the fields save_npz
         writes does not have its type (a scalar where it expects one, text for ``bc`` / ``status``).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A file written by :func:`save_npz`.
+
+    Returns
+    -------
+    dict
+        Its arrays and numbers (x, y[, z], phi, theta, ...).
 
     Examples
     --------
@@ -199,6 +221,20 @@ def boundary_facets(shape, cell_type: str, bc=None) -> list:
     of a boundary quadrilateral split along the diagonal from its smallest to its largest node,
     which is the face of the Kuhn tetrahedra next to it. Periodic axes have no boundary.
 
+    Parameters
+    ----------
+    shape : tuple of int
+        Nodes per axis.
+    cell_type : str
+        The cells the facets bound (quad, triangle, hexahedron, tetra).
+    bc : tuple of str, optional
+        Per axis; periodic axes have no boundary facets.
+
+    Returns
+    -------
+    list
+        (side name, facet type, node indices) for every side.
+
     Examples
     --------
     >>> [(name, tag, f.shape) for name, tag, f in boundary_facets((3, 4), "quad")]
@@ -244,6 +280,16 @@ def boundary_facets(shape, cell_type: str, bc=None) -> list:
 
 def point_data(result) -> dict:
     """The node fields written with a mesh: Q_s, rho, det J and the equidistribution error.
+
+    Parameters
+    ----------
+    result : Mesh
+        A mesh (from :func:`otmesh.solve`, PMA's ``as_result``, ...).
+
+    Returns
+    -------
+    dict
+        Name -> flat array of node values.
 
     Examples
     --------
@@ -297,6 +343,11 @@ def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True
         "bottom", "top"[, "front", "back"], which scikit-fem reads as ``mesh.boundaries``), and
         tagged 1 ... 2 dim in the cell data "otmesh:boundary" (0 on the cells), with the tags'
         names in ``field_data``.
+
+    Returns
+    -------
+    meshio.Mesh
+        The mesh, with point data and (``boundaries=True``) the tagged boundary facets.
 
     Examples
     --------
@@ -417,6 +468,16 @@ def check_path(path) -> str:
     knows (then meshio must be installed), in a folder that exists and can be written to.
     Returns the suffix; ValueError / ImportError if not.
 
+    Parameters
+    ----------
+    path : str or path-like
+        Where a mesh will be written.
+
+    Returns
+    -------
+    str
+        The suffix, lower case.
+
     Examples
     --------
     >>> from otmesh import io
@@ -449,6 +510,20 @@ def check_path(path) -> str:
 
 def save(result, path, cell_type=None) -> str:
     """``.npz`` via :func:`save_npz`, anything else via :func:`write_mesh` (used by ``otmesh mesh --out``).
+
+    Parameters
+    ----------
+    result : Mesh
+        A mesh (from :func:`otmesh.solve`, PMA's ``as_result``, ...).
+    path : str or path-like
+        The file; its suffix picks the format.
+    cell_type : str, optional
+        As in :func:`write_mesh`.
+
+    Returns
+    -------
+    str
+        The path written.
 
     Examples
     --------

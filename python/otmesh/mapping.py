@@ -239,6 +239,20 @@ def field_at(mesh, values, xi) -> np.ndarray:
     back (with :func:`inverse`, the field at physical points). Periodic axes wrap; points outside
     the box on the other axes take the value at the nearest boundary point.
 
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh whose nodes carry the values.
+    values : numpy.ndarray
+        Node values, shape ``mesh.shape``.
+    xi : numpy.ndarray
+        Computational points, shape (k, d).
+
+    Returns
+    -------
+    numpy.ndarray
+        The multilinear interpolant at the points, shape (k,).
+
     Examples
     --------
     >>> import numpy as np, otmesh

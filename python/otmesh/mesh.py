@@ -288,6 +288,18 @@ class Mesh:
         multilinear interpolant of the nodes, exact at the nodes and continuous
         (:func:`otmesh.mapping.forward`; ``outside`` is "raise" or "clip").
 
+        Parameters
+        ----------
+        points : array_like
+            Computational points, shape (k, d).
+        outside : "raise" or "clip"
+            Points outside the box: refused, or moved onto it.
+
+        Returns
+        -------
+        numpy.ndarray
+            Their images, shape (k, d).
+
         Examples
         --------
         >>> import otmesh
@@ -302,6 +314,18 @@ class Mesh:
     def inverse_map(self, points, *, outside: str = "raise") -> np.ndarray:
         """The computational points xi (k, dim) whose images are the given physical points
         (:func:`otmesh.mapping.inverse`).
+
+        Parameters
+        ----------
+        points : array_like
+            Physical points, shape (k, d).
+        outside : "raise" or "clip"
+            Points outside the box: refused, or moved onto it.
+
+        Returns
+        -------
+        numpy.ndarray
+            The computational points mapped onto them, shape (k, d).
 
         Examples
         --------

@@ -565,6 +565,8 @@ def interpolation_error(
         As in :func:`arc_length`.
     norm : {"L2", "H1", "Linf", "Lp"}
         The error norm (with ``p`` for "Lp").
+    p : float, optional
+        The exponent of "Lp" (>= 1).
     alpha : float or None
         The intensity; None (default) chooses it so that ``fraction`` of the nodes go where the
         curvature is (:func:`intensity`).

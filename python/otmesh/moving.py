@@ -65,6 +65,20 @@ def arc_length_monitor(ux, uy, alpha: float = 1.0, *, uz=None) -> np.ndarray:
     """The arc-length monitor rho = sqrt(1 + alpha |grad u|^2) of a field with gradient
     (ux, uy) (and uz in 3-D).
 
+    Parameters
+    ----------
+    ux, uy : array_like
+        The gradient's components.
+    alpha : float
+        The weight of the gradient (> 0).
+    uz : array_like, optional
+        The third component in 3-D.
+
+    Returns
+    -------
+    numpy.ndarray
+        rho, of the components' shape.
+
     Examples
     --------
     >>> round(float(arc_length_monitor(3.0, 4.0)) ** 2, 12)
@@ -79,6 +93,24 @@ def smooth(values, n=None, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", passes
     """``passes`` sweeps of the normalised filter (1/4, 1/2, 1/4) along each axis (in 2-D the
     nine-point [1 2 1; 2 4 2; 1 2 1]/16) on node values, with the grid's boundary conditions;
     constants are unchanged and positive values stay positive.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        Node values.
+    n : int or tuple, optional
+        Nodes per axis (default ``values.shape``).
+    domain : tuple
+        The box.
+    bc : str or tuple of str
+        Per axis.
+    passes : int
+        Filter sweeps.
+
+    Returns
+    -------
+    numpy.ndarray
+        The smoothed values.
 
     Examples
     --------
@@ -190,6 +222,11 @@ class PMA:
 
     def set_phi(self, phi) -> None:
         """Set the mesh from phi on all nodes (shape ``shape``; periodic copies are dropped).
+
+        Parameters
+        ----------
+        phi : numpy.ndarray
+            phi on every node, shape ``shape``.
 
         Examples
         --------
@@ -303,6 +340,11 @@ class PMA:
             If rho is not finite and positive, or the step would tangle the mesh (then try a
             smaller dt); the mesh is unchanged.
 
+        Returns
+        -------
+        PMAStep
+            What the step did.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -337,6 +379,13 @@ class PMA:
         (``solve_options`` are passed on): the way out when the monitor has moved faster than
         the mesh could follow. Time and step count are kept.
 
+        Parameters
+        ----------
+        rho : Density, callable or array
+            The density.
+        **solve_options
+            Keywords of :func:`otmesh.solve`.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -359,6 +408,16 @@ class PMA:
         ``rho`` (values at the nodes, or a callable) is the density the mesh was adapted to; the
         mesh's ``density`` returns those values at the mesh nodes (and only there), and its
         theta (and theta_h) is the trapezoid rule of rho det J over the computational grid.
+
+        Parameters
+        ----------
+        rho : optional
+            The density the mesh is for (kept as ``m.density``), as in :meth:`step`.
+
+        Returns
+        -------
+        Mesh
+            The current mesh as a Mesh (analysis, plotting, export).
 
         Examples
         --------
@@ -419,6 +478,22 @@ class PMA:
     def relax(self, rho, dt: float, rtol: float = 1e-10, max_steps: int = 10000) -> int:
         """Step with a fixed density until the mesh stops moving (max node change <= rtol times
         the domain size). Returns the number of steps; MovingMeshError if max_steps is reached.
+
+        Parameters
+        ----------
+        rho : Density, callable or array
+            A fixed density.
+        dt : float
+            The step.
+        rtol : float
+            Stop when no node moves more than this in a step.
+        max_steps : int
+            The budget.
+
+        Returns
+        -------
+        int
+            The steps taken.
 
         Examples
         --------

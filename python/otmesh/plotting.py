@@ -66,6 +66,8 @@ def plot_mesh(mesh, ax=None, *, color="k", linewidth=0.4, every=1, zoom=None, **
         Draw every ``every``-th line of each family.
     zoom : ((x0, x1), (y0, y1)), optional
         Limit the view to this window (e.g. the shock of Fig. shocke1).
+    **kwargs
+        Passed to the LineCollection.
 
     Returns
     -------
@@ -139,6 +141,27 @@ def plot_ellipses(m, ax=None, *, every=4, scale=0.5, mask=None, color="r", linew
     matplotlib.axes.Axes
         One ``matplotlib.patches.Ellipse`` per node drawn, in ``ax.patches``.
 
+    Parameters
+    ----------
+    m : Mesh
+        The mesh.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    every : int
+        Every how many nodes.
+    scale : float
+        Ellipse size relative to the spacing.
+    mask : numpy.ndarray of bool, optional
+        Only these nodes.
+    color : str
+        Line colour.
+    linewidth : float
+        Line width.
+    semi_axes : bool
+        Draw the semi-axes too.
+    zoom : ((x0, x1), (y0, y1)), optional
+        Show this window.
+
     Examples
     --------
     >>> import matplotlib
@@ -179,6 +202,16 @@ def plot_field(m, values="skewness", ax=None, *, cmap="viridis", colorbar=True, 
     m : MeshResult
     values : str or array (nx, ny)
         "skewness" (Q_s), "rho", "detJ", "equidistribution" (rho det J / theta - 1), or node values.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    cmap : str
+        The colour map.
+    colorbar : bool
+        Add a colour bar.
+    zoom : ((x0, x1), (y0, y1)), optional
+        Show this window.
+    **kwargs
+        Passed to ``pcolormesh``.
 
     Returns
     -------
@@ -220,6 +253,26 @@ def plot_eigen_comparison(comparison, ax=None, *, every=1, scale=0.5, zoom=None,
     Semi-axes are lambda_i * scale * h along the eigenvectors: the computed ones from J, the
     predicted ones from the prediction (J~ or J^).
 
+    Parameters
+    ----------
+    comparison : Comparison
+        From :func:`otmesh.prediction.compare`.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    every : int
+        Every how many nodes.
+    scale : float
+        Ellipse size relative to the spacing.
+    zoom : ((x0, x1), (y0, y1)), optional
+        Show this window.
+    linewidth : float
+        Line width.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
+
     Examples
     --------
     >>> import matplotlib
@@ -252,6 +305,26 @@ def plot_radial_profile(sol, m=None, ax=None, *, quantity="skewness", centre=(0.
     node values as points (Fig. ringmesh3PMA's comparison; section 4.4).
 
     quantity : "skewness" (Q_s), "lambda1", "lambda2" or "R" (R against r)
+
+    Parameters
+    ----------
+    sol : RadialSolution
+        The exact radial solution.
+    m : Mesh, optional
+        A computed mesh to compare (its nodes' values against r).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    quantity : str
+        "skewness" or an eigenvalue.
+    centre : tuple of float
+        The centre of the radial feature in m.
+    samples : int
+        Points of the exact curve.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
 
     Examples
     --------
@@ -293,6 +366,24 @@ def plot_radial_profile(sol, m=None, ax=None, *, quantity="skewness", centre=(0.
 
 def plot_R_inverse(lf, ax=None, *, which=1, periods=2, samples=2001):
     """R_i^-1 of a linear feature (Fig. R1): flat where the mesh concentrates.
+
+    Parameters
+    ----------
+    lf : LinearFeatures
+        An exact linear-feature solution.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    which : int
+        1 or 2: R1^-1 or R2^-1.
+    periods : int
+        How many periods to show.
+    samples : int
+        Points of the curve.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
 
     Examples
     --------
@@ -364,6 +455,18 @@ def plot_slice(
         The node index along ``axis`` (default the middle one).
     field : "skewness", "rho", "detJ", array of the mesh's shape, or None
         What to colour the slice by (Q_s by default); None draws the lines only.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default a new figure's).
+    every : int
+        Draw every ``every``-th line.
+    color, linewidth : str, float
+        The lines' style.
+    cmap : str
+        The colour map of ``field``.
+    colorbar : bool
+        Add a colour bar.
+    zoom : ((x0, x1), (y0, y1)), optional
+        Show this window (in the slice's coordinates).
 
     Returns
     -------
@@ -412,6 +515,16 @@ def check_figure_path(path) -> str:
 
     Returns the format; ValueError naming the supported ones otherwise.
 
+    Parameters
+    ----------
+    path : str or path-like
+        Where a picture will be saved.
+
+    Returns
+    -------
+    str
+        The path.
+
     Examples
     --------
     >>> check_figure_path("mesh.png")
@@ -435,6 +548,22 @@ def save_mesh_picture(m, path, title=None, dpi: int = 150) -> str:
     """Save a picture of a mesh: the grid lines in 2-D, the middle z-slice with Q_s in 3-D.
 
     Returns the path written (what ``otmesh mesh --plot`` does).
+
+    Parameters
+    ----------
+    m : Mesh
+        The mesh.
+    path : str or path-like
+        The PNG file.
+    title : str, optional
+        The picture's title.
+    dpi : int
+        Resolution.
+
+    Returns
+    -------
+    str
+        The path written.
 
     Examples
     --------

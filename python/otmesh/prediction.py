@@ -87,6 +87,11 @@ def feature_normal(m, psi) -> np.ndarray:
         differentiated on the computational grid and mapped by the chain rule
         grad_x Psi = J^-T grad_xi Psi.
 
+    Returns
+    -------
+    numpy.ndarray
+        Unit normals, shape (*shape, 2).
+
     Examples
     --------
     >>> import otmesh
@@ -127,6 +132,20 @@ def predict_linear(m, psi, theta: float | None = None) -> Prediction:
 
     Exact for the straight features of section 3 (there rho varies only across the feature).
 
+    Parameters
+    ----------
+    m : MeshResult
+        The computed mesh.
+    psi : callable
+        psi(x, y): the feature is a level set of psi.
+    theta : float, optional
+        Default the mesh's theta.
+
+    Returns
+    -------
+    Prediction
+        J~ at the nodes.
+
     Examples
     --------
     >>> import otmesh
@@ -160,6 +179,13 @@ def predict_curved(m, centre, radius: float, profile=None, theta: float | None =
         ``alpha=(alpha1, alpha2)`` (the paper's choice for the sinusoid).
     theta : float, optional
         theta of the whole problem (default: the mesh's), not of the disc.
+    alpha : (float, float), optional
+        (alpha1, alpha2) of the default profile.
+
+    Returns
+    -------
+    Prediction
+        J^ at the nodes.
 
     Examples
     --------
@@ -218,6 +244,11 @@ class Comparison:
     def summary(self) -> dict:
         """Median and max angle (degrees), median eigenvalue ratios, the number of nodes.
 
+        Returns
+        -------
+        dict
+            Median and worst angles and eigenvalue ratios, and the node count.
+
         Examples
         --------
         >>> import otmesh
@@ -249,6 +280,11 @@ def compare(m, prediction: Prediction, mask=None) -> Comparison:
     prediction : Prediction
     mask : bool array (nx, ny), optional
         Nodes to compare; default the feature's core, rho >= (max rho + min rho) / 2.
+
+    Returns
+    -------
+    Comparison
+        Per-node angles and ratios between J and the prediction.
 
     Examples
     --------

@@ -33,6 +33,15 @@ def make_grid(n, domain, bc):
     (grid, box, bcs)
         The core's Grid2 or Grid3, the checked box and the boundary condition names per axis.
 
+    Parameters
+    ----------
+    n : int or tuple of int
+        Nodes per axis.
+    domain : tuple of (float, float)
+        The box, 2 or 3 intervals.
+    bc : str or tuple of str
+        "neumann" or "periodic", per axis.
+
     Examples
     --------
     >>> from otmesh.solver import make_grid
@@ -69,6 +78,11 @@ def uniform_mesh(n, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", density=None)
     density : Density, optional
         Recorded as the mesh's density (default rho = 1, which the identity map equidistributes).
 
+    Returns
+    -------
+    Mesh
+        The identity map's mesh (phi = 0).
+
     Examples
     --------
     >>> import otmesh
@@ -98,6 +112,11 @@ def memory_available() -> int | None:
     """Bytes of memory this process can expect to use (MemAvailable on Linux, else physical
     memory), or None when the system does not say.
 
+    Returns
+    -------
+    int or None
+        Bytes.
+
     Examples
     --------
     >>> from otmesh.solver import memory_available
@@ -125,6 +144,11 @@ def release_memory() -> int:
     8 GiB; the environment variable OTMESH_CACHE_BYTES sets another limit, 0 none) so that the
     next solve of the same size does not fault and zero its working set again. A long-running
     program that has finished its large solves can give that memory back.
+
+    Returns
+    -------
+    int
+        Bytes returned to the system.
 
     Examples
     --------

@@ -31,6 +31,16 @@ __all__ = ["LinearFeatures", "linear_features", "lattice_direction"]
 def lattice_direction(direction) -> tuple[int, int]:
     """(p, q) as coprime integers; ValueError if it is not a lattice direction of the unit square.
 
+    Parameters
+    ----------
+    direction : (int, int)
+        Any integer direction (not (0, 0)).
+
+    Returns
+    -------
+    (int, int)
+        It divided by the gcd of its entries.
+
     Examples
     --------
     >>> from otmesh.exact import lattice_direction
@@ -119,6 +129,15 @@ class LinearFeatures:
     theta1, theta2, theta : float
         Means of rho1 and rho2 over a period, and theta = theta1 theta2 (`theta1`).
 
+    Parameters
+    ----------
+    rho1 : Profile or callable
+        The profile across the first family of features.
+    rho2 : Profile or callable or None
+        Across the second family (None: 1).
+    direction : (int, int)
+        The lattice direction (p, q) of e1.
+
     Examples
     --------
     >>> from otmesh.exact import linear_features, periodic_shock
@@ -149,6 +168,16 @@ class LinearFeatures:
     def R1(self, s) -> np.ndarray:
         """R1(s) = int_0^s rho1 (any real s; R1(s + L) = R1(s) + theta1 L).
 
+        Parameters
+        ----------
+        s : array_like
+            Computational coordinate along e1.
+
+        Returns
+        -------
+        numpy.ndarray
+            The physical coordinate R1(s).
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -160,6 +189,16 @@ class LinearFeatures:
 
     def R2(self, s) -> np.ndarray:
         """R2(s) = int_0^s rho2 (s itself when rho2 = 1).
+
+        Parameters
+        ----------
+        s : array_like
+            Computational coordinate along e2.
+
+        Returns
+        -------
+        numpy.ndarray
+            R2(s).
 
         Examples
         --------
@@ -173,6 +212,16 @@ class LinearFeatures:
     def R1_inv(self, v) -> np.ndarray:
         """The inverse of R1 (monotone, exact to rounding).
 
+        Parameters
+        ----------
+        v : array_like
+            Physical coordinate along e1.
+
+        Returns
+        -------
+        numpy.ndarray
+            s with R1(s) = v.
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -184,6 +233,16 @@ class LinearFeatures:
 
     def R2_inv(self, v) -> np.ndarray:
         """The inverse of R2.
+
+        Parameters
+        ----------
+        v : array_like
+            Physical coordinate along e2.
+
+        Returns
+        -------
+        numpy.ndarray
+            s with R2(s) = v.
 
         Examples
         --------
@@ -202,6 +261,16 @@ class LinearFeatures:
     def rotated(self, xi, eta):
         """(xi', eta') = (xi . e1, xi . e2).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            (x . e1, x . e2).
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -214,6 +283,16 @@ class LinearFeatures:
 
     def map(self, xi, eta):
         """The exact mesh map x(xi) (`xstuff`, `ystuff`): returns (x, y), same shape as xi, eta.
+
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            x, y.
 
         Examples
         --------
@@ -230,6 +309,16 @@ class LinearFeatures:
     def mesh(self, n=60):
         """The image of the uniform n x n grid of nodes on [0, 1]^2 (``indexing="ij"``): (x, y).
 
+        Parameters
+        ----------
+        n : int
+            Nodes per axis.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The exact nodes x, y, shape (n, n).
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -245,6 +334,16 @@ class LinearFeatures:
     def rho(self, x, y) -> np.ndarray:
         """rho(x) = rho1(x . e1) rho2(x . e2) (`rhoc`).
 
+        Parameters
+        ----------
+        x, y : array_like
+            Physical coordinates.
+
+        Returns
+        -------
+        numpy.ndarray
+            rho1(x . e1) rho2(x . e2).
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -257,6 +356,16 @@ class LinearFeatures:
 
     def eigenvalues(self, xi, eta):
         """lambda1 = theta1/rho1(x'), lambda2 = theta2/rho2(y') at computational points (`spotty1`).
+
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The eigenvalues of J on e1 and e2.
 
         Examples
         --------
@@ -273,6 +382,16 @@ class LinearFeatures:
     def jacobian(self, xi, eta) -> np.ndarray:
         """J = lambda1 e1 e1^T + lambda2 e2 e2^T (`jacex34`), shape xi.shape + (2, 2).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        numpy.ndarray
+            J, shape (..., 2, 2).
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -287,6 +406,16 @@ class LinearFeatures:
     def metric_eigenvalues(self, xi, eta):
         """mu1 = theta2 rho1^2/theta1, mu2 = theta1 rho2^2/theta2 (`spotty2`; = theta/lambda_i^2).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The eigenvalues of M on e1 and e2.
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -299,6 +428,16 @@ class LinearFeatures:
 
     def metric(self, xi, eta) -> np.ndarray:
         """M = mu1 e1 e1^T + mu2 e2 e2^T (`jacex35c`), shape xi.shape + (2, 2).
+
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        numpy.ndarray
+            M, shape (..., 2, 2).
 
         Examples
         --------
@@ -314,6 +453,16 @@ class LinearFeatures:
     def skewness(self, xi, eta) -> np.ndarray:
         """Q_s = (lambda1/lambda2 + lambda2/lambda1)/2 (`cskew`, `qske`).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates.
+
+        Returns
+        -------
+        numpy.ndarray
+            Q_s.
+
         Examples
         --------
         >>> from otmesh.exact import linear_features, periodic_shock
@@ -326,6 +475,11 @@ class LinearFeatures:
 
     def density(self) -> _densities.Density:
         """The 2-D density rho(x, y) for :func:`otmesh.solve` (built-in C++ when both factors are).
+
+        Returns
+        -------
+        Density
+            The same rho for :func:`otmesh.solve`.
 
         Examples
         --------

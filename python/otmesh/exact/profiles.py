@@ -24,6 +24,17 @@ class Profile:
     Wraps the compiled profile used by the exact solvers. ``period`` is set for periodic
     profiles (needed by :func:`otmesh.exact.linear_features`), ``params`` for the built-ins.
 
+    Parameters
+    ----------
+    core : object
+        The compiled profile.
+    description : str
+        What ``repr`` shows.
+    period : float, optional
+        The period, for periodic profiles.
+    params : dict, optional
+        The parameters it was made with.
+
     Examples
     --------
     >>> from otmesh.exact import rho_sech
@@ -66,6 +77,11 @@ def rho_sech(alpha1: float, alpha2: float, a: float = 0.0) -> Profile:
     a : float
         Radius of the ring (>= 0); a = 0 is the blow-up feature of section 4.3.1.
 
+    Returns
+    -------
+    Profile
+        The profile.
+
     Examples
     --------
     >>> float(rho_sech(10, 200, 0.25)(0.25))
@@ -101,6 +117,11 @@ def periodic_shock(
     offset : float
         Position of the shock, in periods.
 
+    Returns
+    -------
+    Profile
+        The profile.
+
     Examples
     --------
     The paper's example 1 (rho1 = 1 + 50 sum sech^2(50 (sqrt(2) x' - n))):
@@ -127,6 +148,20 @@ def from_callable(f: Callable, period: float | None = None, description: str = "
     The values are checked on every call: an array of the same length, finite and > 0, else a
     ValueError naming how many values are bad and the first of them. Exceptions raised by ``f``
     come back out unchanged.
+
+    Parameters
+    ----------
+    f : callable
+        rho(s) on arrays, finite and > 0.
+    period : float, optional
+        Its period (checked), for linear features.
+    description : str
+        What ``repr`` shows.
+
+    Returns
+    -------
+    Profile
+        The profile.
 
     Examples
     --------
@@ -160,6 +195,18 @@ def from_callable(f: Callable, period: float | None = None, description: str = "
 
 def as_profile(obj, period: float | None = None) -> Profile:
     """A :class:`Profile` from a profile, a positive number (a constant) or a callable.
+
+    Parameters
+    ----------
+    obj : Profile or callable
+        A profile, or rho(s) on arrays.
+    period : float, optional
+        The period of a callable.
+
+    Returns
+    -------
+    Profile
+        The profile.
 
     Examples
     --------

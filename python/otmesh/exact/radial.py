@@ -40,6 +40,15 @@ class RadialSolution:
         The exact mass of f = rho - 1 inside the physical ball, d int_0^R_star (rho - 1) s^(d-1) ds
         (section 4.1's gamma, there the mass to infinity); theta = (R_star^d + gamma)/r_star^d.
 
+    Parameters
+    ----------
+    rho : Profile
+        The radial density.
+    r_star, R_star : float
+        The matched radii (physical, computational).
+    dim : int
+        The dimension.
+
     Examples
     --------
     >>> from otmesh.exact import radial, rho_sech
@@ -63,6 +72,16 @@ class RadialSolution:
     def R(self, r) -> np.ndarray:
         """R(r) for radii r >= 0 (any shape); r > r_star continues the same relation.
 
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            The computational radii.
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -77,6 +96,16 @@ class RadialSolution:
 
     def cumulative(self, R) -> np.ndarray:
         """int_0^R rho(s) s^(d-1) ds for 0 <= R <= the largest radius mapped so far.
+
+        Parameters
+        ----------
+        R : array_like
+            Computational radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            The integral of rho(R') R'^(d-1) from 0 to R.
 
         Examples
         --------
@@ -93,6 +122,16 @@ class RadialSolution:
 
         dR/dr = theta (r/R)^(d-1) / rho(R) is the ODE `radMA` itself; at r = 0 both equal
         (theta / rho(0))^(1/d).
+
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The radial and angular eigenvalues of J.
 
         Examples
         --------
@@ -113,6 +152,16 @@ class RadialSolution:
 
     def skewness(self, r) -> np.ndarray:
         """Q_s = tr(J^T J) / (d det(J^T J)^(1/d)); in 2-D (rR'/R + R/(rR'))/2 (`2dqs`).
+
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            Q_s.
 
         Examples
         --------
@@ -143,6 +192,11 @@ class RadialSolution:
         -------
         dict with ``qs``, ``R``, ``r`` (the computational radius) and ``stretch`` =
         lambda1/lambda2 there (> 1: stretched radially).
+
+        Parameters
+        ----------
+        R_max : float, optional
+            Search R in (0, R_max] (default R_star).
 
         Examples
         --------
@@ -190,6 +244,16 @@ class RadialSolution:
         """(lambda1, lambda2) at physical radius R, without inverting: lambda1/lambda2 = d C(R) /
         (rho(R) R^d) and lambda1 lambda2^(d-1) = theta / rho(R) (`eigvalgen`).
 
+        Parameters
+        ----------
+        R : array_like
+            Computational radii.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The radial and angular eigenvalues of J there.
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -213,6 +277,18 @@ class RadialSolution:
     def map(self, xi, eta, centre=(0.0, 0.0)):
         """x = centre + (R(r)/r) (xi - centre) for computational points (xi, eta): returns (x, y).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates (2-D).
+        centre : (float, float)
+            The centre of the feature.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            x, y.
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -234,6 +310,18 @@ class RadialSolution:
         """The image of a uniform n x n grid on [-w, w]^2, w = r_star by default (the "leaf-like"
         meshes of section 4.3, Figs. meshapprox_0, meshapprox_025): (x, y), ``indexing="ij"``.
 
+        Parameters
+        ----------
+        n : int
+            Nodes per axis.
+        half_width : float, optional
+            Half the box's width (default R_star).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The exact nodes.
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -250,6 +338,16 @@ class RadialSolution:
 
     def jacobian(self, xi, eta) -> np.ndarray:
         """J = lambda1 e1 e1^T + lambda2 e2 e2^T with e1 = xi/r (`eigvecgen`); shape (..., 2, 2).
+
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates (2-D).
+
+        Returns
+        -------
+        numpy.ndarray
+            J, shape (..., 2, 2).
 
         Examples
         --------
@@ -275,6 +373,16 @@ class RadialSolution:
     def metric(self, xi, eta) -> np.ndarray:
         """M = theta J^-T J^-1: eigenvalues theta/R'^2, theta/psi^2 on e1, e2 (`MT41`).
 
+        Parameters
+        ----------
+        xi, eta : array_like
+            Computational coordinates (2-D).
+
+        Returns
+        -------
+        numpy.ndarray
+            M, shape (..., 2, 2).
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -291,6 +399,16 @@ class RadialSolution:
     def inner_R(self, r):
         """Inner region R << a: R ~ sqrt(theta) r (`innerc`; rho ~ 1 there).
 
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            The small-r asymptote of R(r).
+
         Examples
         --------
         >>> from otmesh.exact import radial, rho_sech
@@ -302,6 +420,16 @@ class RadialSolution:
 
     def outer_R(self, r):
         """Outer region R >> a: R ~ (theta r^d - gamma)^(1/d) (`bigmesh` and its n-D form).
+
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            The large-r asymptote of R(r) (nan where it does not apply).
 
         Examples
         --------
@@ -316,6 +444,16 @@ class RadialSolution:
 
     def outer_eigenvalues(self, r):
         """lambda1 ~ sqrt(theta)/sqrt(1 - g), lambda2 ~ sqrt(theta) sqrt(1 - g), g = gamma/(theta r^2) (`lameqn`).
+
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            Their large-r asymptotes.
 
         Examples
         --------
@@ -333,6 +471,16 @@ class RadialSolution:
 
     def outer_skewness(self, r):
         """Q_s ~ (1/(1 - g) + 1 - g)/2, g = gamma/(theta r^2) (`radskew`).
+
+        Parameters
+        ----------
+        r : array_like
+            Physical radii.
+
+        Returns
+        -------
+        numpy.ndarray
+            The large-r asymptote of Q_s.
 
         Examples
         --------
@@ -355,6 +503,11 @@ class RadialSolution:
         ``lambda2`` = R*/r*, ``qs`` from `boundskew`, and ``qs_thet`` = (theta + 1/theta)/2 from
         `boundthet` (the case r* = R*). They assume rho(R*) = 1; compare with the exact
         :meth:`eigenvalues` at r_star.
+
+        Returns
+        -------
+        dict
+            theta, the eigenvalues and Q_s at the boundary.
 
         Examples
         --------
@@ -387,6 +540,22 @@ def radial_with_theta(rho, theta: float, R_star: float, dim: int = 2) -> RadialS
     r_star follows from `radMA2nd` at the boundary: theta r_star^d / d = int_0^R_star rho s^(d-1).
     This is the local model of section 5.1 for a curved feature, where theta is that of the whole
     (non-radial) problem rather than of the ball.
+
+    Parameters
+    ----------
+    rho : Profile or callable
+        The radial density.
+    theta : float
+        The theta to match.
+    R_star : float
+        The computational radius.
+    dim : int
+        The dimension.
+
+    Returns
+    -------
+    RadialSolution
+        The solution with that theta.
 
     Examples
     --------
