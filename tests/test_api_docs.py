@@ -91,3 +91,39 @@ def test_every_parameter_and_return_value_is_documented():
     pytest.importorskip("numpydoc")
     missing = missing_sections()
     assert not missing, f"undocumented parameters or no Returns section: {missing}"
+
+
+def _own_code(name: str) -> str:
+    """The body (after the docstring) of a public function, method, property or class __init__."""
+    import re
+
+    mod, _, attr = name.rpartition(".")
+    try:
+        obj = getattr(importlib.import_module(mod), attr)
+    except (ImportError, AttributeError):
+        owner, _, cls = mod.rpartition(".")
+        obj = getattr(getattr(importlib.import_module(owner), cls), attr)
+    if isinstance(obj, property):
+        obj = obj.fget
+    if inspect.isclass(obj):
+        init = obj.__dict__.get("__init__")
+        if init is None or hasattr(obj, "__dataclass_fields__"):
+            return ""
+        obj = init
+    try:
+        src = inspect.getsource(obj)
+    except (OSError, TypeError):
+        return ""
+    return re.split(r'"""', src)[-1] if src.count('"""') >= 2 else src
+
+
+def test_items_that_raise_say_what_they_raise():
+    # anything whose own code raises, or checks its arguments with otmesh._checks, has a Raises
+    # section (what a bad call gets is part of the API)
+    import re
+
+    api = public_api()
+    undocumented = sorted(
+        n for n, d in api.items() if re.search(r"\braise\b|_checks\.", _own_code(n)) and "Raises\n" not in d
+    )
+    assert not undocumented, f"no Raises section: {undocumented}"

@@ -127,6 +127,11 @@ def jacobian(m) -> np.ndarray:
     numpy.ndarray
         Shape (*shape, d, d).
 
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh (nor node arrays).
+
     Examples
     --------
     >>> import otmesh
@@ -256,6 +261,11 @@ def metric_tensor(m, theta=None) -> np.ndarray:
     numpy.ndarray
         Shape (..., d, d), symmetric positive definite.
 
+    Raises
+    ------
+    ValueError
+        Bare Jacobians without ``theta``.
+
     Examples
     --------
     >>> import numpy as np
@@ -337,6 +347,11 @@ def alignment(m, M) -> np.ndarray:
     numpy.ndarray
         Q_a at every node (>= 1).
 
+    Raises
+    ------
+    ValueError
+        M of the wrong shape, or a callable M without a mesh.
+
     Examples
     --------
     >>> import numpy as np
@@ -375,6 +390,11 @@ def equidistribution_error(m) -> np.ndarray:
     numpy.ndarray
         One value per node (0 for an exact equidistributing map).
 
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh (the density is needed).
+
     Examples
     --------
     >>> import otmesh
@@ -408,6 +428,11 @@ def cell_equidistribution_error(m) -> np.ndarray:
     -------
     numpy.ndarray
         One value per cell.
+
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh (the density is needed).
 
     Examples
     --------
@@ -666,6 +691,11 @@ def summary(m) -> dict:
     ----------
     m : Mesh or (x, y[, z])
         A mesh (e.g. from :func:`otmesh.solve`) or its node arrays, ``indexing="ij"``.
+
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh.
 
     Examples
     --------

@@ -428,6 +428,11 @@ def reference_function(reference: BLResult) -> Callable:
     callable
         u(x, y) on arrays.
 
+    Raises
+    ------
+    ValueError
+        The reference is not a uniform-mesh run.
+
     Examples
     --------
     >>> from otmesh import buckley_leverett as bl
@@ -523,6 +528,11 @@ def l1_error(result: BLResult, reference: BLResult, kind: str = "average") -> fl
     -------
     float
         The L1 distance.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``kind``, a non-uniform reference, or reference points outside the mesh.
 
     Examples
     --------

@@ -87,6 +87,11 @@ class ConservationLaw:
     domain : ((x0, x1), (y0, y1))
         The rectangle (default the unit square); its boundary is fixed.
 
+    Raises
+    ------
+    ValueError
+        Fewer than 2 cells per axis, an unknown flux, a non-finite or negative parameter, a bad box.
+
     Examples
     --------
     >>> import numpy as np
@@ -343,6 +348,13 @@ class ConservationLaw:
         dict
             dt, max_dt, boundary_mass, min_u, max_u.
 
+        Raises
+        ------
+        ValueError
+            dt not finite and > 0.
+        MovingMeshError
+            dt above :meth:`max_dt` (the state is unchanged).
+
         Examples
         --------
         >>> import numpy as np
@@ -375,6 +387,11 @@ class ConservationLaw:
         -------
         int
             The substeps used.
+
+        Raises
+        ------
+        MovingMeshError
+            The new mesh has a non-positive cell (the state is unchanged).
 
         Examples
         --------

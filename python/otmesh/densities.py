@@ -107,6 +107,11 @@ class Density:
         object
             The compiled density the solver evaluates.
 
+        Raises
+        ------
+        TypeError
+            The density takes a different number of coordinates.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -182,6 +187,11 @@ def constant(value: float = 1.0) -> Density:
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
+    Raises
+    ------
+    ValueError
+        value not finite and > 0.
+
     Examples
     --------
     >>> float(constant(2.0)(0.3, 0.4))
@@ -212,6 +222,11 @@ def ring(alpha1: float, alpha2: float, a: float = 0.0, centre=None) -> Density:
     -------
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
+    Raises
+    ------
+    ValueError
+        alpha1 <= -1, alpha2 or a negative, or a non-finite centre.
 
     Examples
     --------
@@ -305,6 +320,11 @@ def linear_shock(
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
+    Raises
+    ------
+    ValueError
+        A non-finite value, beta or period <= 0, or a bad direction.
+
     Examples
     --------
     >>> rho = linear_shock(50, direction=(1, 1, 0))
@@ -348,6 +368,11 @@ def front(alpha: float, beta: float, normal=(1.0, 0.0), offset: float = 0.0) -> 
     -------
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
+    Raises
+    ------
+    ValueError
+        A non-finite value, beta <= 0, or a zero normal.
 
     Examples
     --------
@@ -401,6 +426,11 @@ def sinusoid(
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
 
+    Raises
+    ------
+    ValueError
+        A non-finite value, alpha2 < 0 or period <= 0.
+
     Examples
     --------
     >>> import numpy as np, otmesh
@@ -437,6 +467,13 @@ def product(*factors) -> Density:
     -------
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
+    Raises
+    ------
+    TypeError
+        No factors.
+    ValueError
+        Factors of different dimensions.
 
     Examples
     --------
@@ -502,6 +539,13 @@ def sampled(values, domain, periodic=False) -> Density:
     -------
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
+    Raises
+    ------
+    TypeError
+        Values that are not real numbers.
+    ValueError
+        Values not finite and > 0, or not matching the domain.
 
     Examples
     --------
@@ -578,6 +622,11 @@ class CallableDensity(Density):
     description : str
         What ``repr`` shows.
 
+    Raises
+    ------
+    TypeError
+        f or gradient not callable.
+
     Examples
     --------
     >>> import numpy as np, otmesh
@@ -629,6 +678,11 @@ class CallableDensity(Density):
         -------
         object
             The compiled density, which calls f in batches.
+
+        Raises
+        ------
+        TypeError
+            f takes a different number of coordinates.
 
         Examples
         --------
@@ -741,6 +795,11 @@ def as_density(obj) -> Density:
     -------
     Density
         For :func:`otmesh.solve`, PMA and the monitors; callable on coordinate arrays.
+
+    Raises
+    ------
+    TypeError
+        obj is neither a density nor callable.
 
     Examples
     --------

@@ -349,6 +349,11 @@ def to_meshio(result, cell_type=None, with_data: bool = True, check: bool = True
     meshio.Mesh
         The mesh, with point data and (``boundaries=True``) the tagged boundary facets.
 
+    Raises
+    ------
+    ValueError
+        An unknown cell type, or invalid cells with ``check=True``.
+
     Examples
     --------
     >>> import os, tempfile, otmesh
@@ -425,6 +430,13 @@ def write_mesh(result, path, cell_type=None, file_format=None, with_data: bool =
     str
         The path written.
 
+    Raises
+    ------
+    ValueError
+        A path otmesh cannot write (see :func:`check_path`), or invalid cells with ``check=True``.
+    ImportError
+        meshio (or h5py for XDMF) is not installed.
+
     Examples
     --------
     >>> import os, tempfile, otmesh
@@ -477,6 +489,13 @@ def check_path(path) -> str:
     -------
     str
         The suffix, lower case.
+
+    Raises
+    ------
+    ValueError
+        A missing or unwritable folder, a folder as the path, or an unknown suffix.
+    ImportError
+        meshio is needed for the suffix and not installed.
 
     Examples
     --------

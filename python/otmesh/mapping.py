@@ -253,6 +253,11 @@ def field_at(mesh, values, xi) -> np.ndarray:
     numpy.ndarray
         The multilinear interpolant at the points, shape (k,).
 
+    Raises
+    ------
+    ValueError
+        values of the wrong shape, or points outside the box.
+
     Examples
     --------
     >>> import numpy as np, otmesh

@@ -118,6 +118,11 @@ class Mesh:
     def z(self) -> np.ndarray:
         """Physical z of every node (3-D meshes only).
 
+        Raises
+        ------
+        AttributeError
+            A 2-D mesh.
+
         Examples
         --------
         >>> import otmesh
@@ -173,6 +178,11 @@ class Mesh:
     @property
     def zeta(self) -> np.ndarray:
         """The computational coordinates of the third axis (3-D only).
+
+        Raises
+        ------
+        AttributeError
+            A 2-D mesh.
 
         Examples
         --------

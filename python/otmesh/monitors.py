@@ -68,6 +68,11 @@ def exponent(norm: str = "L2", dim: int = 2, p: float | None = None) -> float:
     float
         d p / (d + (2 - m) p), m = 1 for H1, else 0 (d / 2 for L-infinity).
 
+    Raises
+    ------
+    ValueError
+        An unknown norm, a bad p, or dim not 2 or 3.
+
     Examples
     --------
     >>> exponent("L2", 2), exponent("H1", 3), exponent("Linf", 2)
@@ -112,6 +117,11 @@ def intensity(strength: np.ndarray, gamma: float, fraction: float = 0.5, weights
     -------
     float
         alpha; ``inf`` when the strength is zero everywhere (the uniform mesh).
+
+    Raises
+    ------
+    ValueError
+        Strengths not finite and >= 0, fraction outside (0, 1), or gamma <= 0.
 
     Examples
     --------
@@ -579,6 +589,11 @@ def interpolation_error(
     Returns
     -------
     Density or numpy.ndarray
+
+    Raises
+    ------
+    ValueError
+        A bad norm or p, u of the wrong dimension or shape, or a bad domain.
 
     Examples
     --------

@@ -79,6 +79,11 @@ def arc_length_monitor(ux, uy, alpha: float = 1.0, *, uz=None) -> np.ndarray:
     numpy.ndarray
         rho, of the components' shape.
 
+    Raises
+    ------
+    ValueError
+        alpha not > 0.
+
     Examples
     --------
     >>> round(float(arc_length_monitor(3.0, 4.0)) ** 2, 12)
@@ -148,6 +153,11 @@ class PMA:
         How (I - gamma Lap) is inverted (exact fast diagonalisation by default).
     start : Mesh, optional
         Start from this mesh (e.g. from :func:`otmesh.solve`) instead of the uniform grid.
+
+    Raises
+    ------
+    ValueError
+        eps <= 0, gamma < 0, an unknown solver, a bad smoothing count, or a start mesh of another shape.
 
     Examples
     --------
@@ -228,6 +238,11 @@ class PMA:
         phi : numpy.ndarray
             phi on every node, shape ``shape``.
 
+        Raises
+        ------
+        ValueError
+            phi of the wrong shape.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -288,6 +303,11 @@ class PMA:
     @property
     def z(self) -> np.ndarray:
         """Node z-coordinates of the current mesh (3-D).
+
+        Raises
+        ------
+        AttributeError
+            A 2-D mesh.
 
         Examples
         --------
@@ -419,6 +439,11 @@ class PMA:
         Mesh
             The current mesh as a Mesh (analysis, plotting, export).
 
+        Raises
+        ------
+        ValueError
+            A density known only at the nodes cannot be evaluated elsewhere.
+
         Examples
         --------
         >>> import numpy as np, otmesh
@@ -494,6 +519,11 @@ class PMA:
         -------
         int
             The steps taken.
+
+        Raises
+        ------
+        MovingMeshError
+            Not converged within ``max_steps``, or a step that would tangle the mesh.
 
         Examples
         --------

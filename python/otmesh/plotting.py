@@ -74,6 +74,11 @@ def plot_mesh(mesh, ax=None, *, color="k", linewidth=0.4, every=1, zoom=None, **
     matplotlib.axes.Axes
         With one LineCollection of ceil(nx/every) + ceil(ny/every) lines.
 
+    Raises
+    ------
+    ValueError
+        every < 1.
+
     Examples
     --------
     >>> import matplotlib
@@ -162,6 +167,11 @@ def plot_ellipses(m, ax=None, *, every=4, scale=0.5, mask=None, color="r", linew
     zoom : ((x0, x1), (y0, y1)), optional
         Show this window.
 
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh.
+
     Examples
     --------
     >>> import matplotlib
@@ -216,6 +226,13 @@ def plot_field(m, values="skewness", ax=None, *, cmap="viridis", colorbar=True, 
     Returns
     -------
     matplotlib.axes.Axes
+
+    Raises
+    ------
+    TypeError
+        m is not an otmesh mesh.
+    ValueError
+        An unknown field, or values of the wrong shape.
 
     Examples
     --------
@@ -273,6 +290,11 @@ def plot_eigen_comparison(comparison, ax=None, *, every=1, scale=0.5, zoom=None,
     matplotlib.axes.Axes
         ``ax``.
 
+    Raises
+    ------
+    ValueError
+        A comparison that does not know its mesh.
+
     Examples
     --------
     >>> import matplotlib
@@ -325,6 +347,11 @@ def plot_radial_profile(sol, m=None, ax=None, *, quantity="skewness", centre=(0.
     -------
     matplotlib.axes.Axes
         ``ax``.
+
+    Raises
+    ------
+    ValueError
+        An unknown quantity.
 
     Examples
     --------
@@ -384,6 +411,11 @@ def plot_R_inverse(lf, ax=None, *, which=1, periods=2, samples=2001):
     -------
     matplotlib.axes.Axes
         ``ax``.
+
+    Raises
+    ------
+    ValueError
+        which not 1 or 2.
 
     Examples
     --------
@@ -473,6 +505,11 @@ def plot_slice(
     matplotlib.axes.Axes
         With one LineCollection of the slice's grid lines (and a QuadMesh of the field).
 
+    Raises
+    ------
+    ValueError
+        every < 1, an unknown field, or a field of the wrong shape.
+
     Examples
     --------
     >>> import otmesh
@@ -524,6 +561,11 @@ def check_figure_path(path) -> str:
     -------
     str
         The path.
+
+    Raises
+    ------
+    ValueError
+        A format matplotlib cannot write, or a missing folder.
 
     Examples
     --------

@@ -92,6 +92,11 @@ def feature_normal(m, psi) -> np.ndarray:
     numpy.ndarray
         Unit normals, shape (*shape, 2).
 
+    Raises
+    ------
+    ValueError
+        psi returns the wrong shape, or its gradient vanishes at a node.
+
     Examples
     --------
     >>> import otmesh
@@ -186,6 +191,11 @@ def predict_curved(m, centre, radius: float, profile=None, theta: float | None =
     -------
     Prediction
         J^ at the nodes.
+
+    Raises
+    ------
+    ValueError
+        Neither ``profile`` nor ``alpha`` given.
 
     Examples
     --------
@@ -285,6 +295,11 @@ def compare(m, prediction: Prediction, mask=None) -> Comparison:
     -------
     Comparison
         Per-node angles and ratios between J and the prediction.
+
+    Raises
+    ------
+    ValueError
+        A mask of the wrong shape.
 
     Examples
     --------

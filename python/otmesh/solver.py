@@ -42,6 +42,11 @@ def make_grid(n, domain, bc):
     bc : str or tuple of str
         "neumann" or "periodic", per axis.
 
+    Raises
+    ------
+    ValueError
+        A bad box, node count or boundary condition (named).
+
     Examples
     --------
     >>> from otmesh.solver import make_grid
@@ -402,6 +407,13 @@ class MongeAmpereSolver:
     **options
         Any keyword option of :func:`otmesh.solve` (rtol, max_iterations, nested, coarsest,
         nested_ratio, coarse_rtol, continuation, multigrid, krylov).
+
+    Raises
+    ------
+    ValueError
+        An unknown option (named), or a bad value (as in :func:`otmesh.solve`).
+    TypeError
+        ``warm`` not a bool.
 
     Examples
     --------

@@ -41,6 +41,11 @@ def lattice_direction(direction) -> tuple[int, int]:
     (int, int)
         It divided by the gcd of its entries.
 
+    Raises
+    ------
+    ValueError
+        Not a pair of integers, or (0, 0).
+
     Examples
     --------
     >>> from otmesh.exact import lattice_direction

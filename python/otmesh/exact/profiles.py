@@ -82,6 +82,11 @@ def rho_sech(alpha1: float, alpha2: float, a: float = 0.0) -> Profile:
     Profile
         The profile.
 
+    Raises
+    ------
+    ValueError
+        alpha1 <= -1, alpha2 or a negative.
+
     Examples
     --------
     >>> float(rho_sech(10, 200, 0.25)(0.25))
@@ -121,6 +126,11 @@ def periodic_shock(
     -------
     Profile
         The profile.
+
+    Raises
+    ------
+    ValueError
+        A non-finite value, alpha or period <= 0.
 
     Examples
     --------
@@ -162,6 +172,13 @@ def from_callable(f: Callable, period: float | None = None, description: str = "
     -------
     Profile
         The profile.
+
+    Raises
+    ------
+    TypeError
+        f not callable.
+    ValueError
+        f returns the wrong shape, non-positive values, or is not periodic with ``period``.
 
     Examples
     --------
@@ -207,6 +224,11 @@ def as_profile(obj, period: float | None = None) -> Profile:
     -------
     Profile
         The profile.
+
+    Raises
+    ------
+    TypeError
+        obj is neither a profile, a positive number nor callable.
 
     Examples
     --------

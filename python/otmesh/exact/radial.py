@@ -49,6 +49,11 @@ class RadialSolution:
     dim : int
         The dimension.
 
+    Raises
+    ------
+    ValueError
+        dim not an integer >= 1, or radii not > 0.
+
     Examples
     --------
     >>> from otmesh.exact import radial, rho_sech
@@ -81,6 +86,11 @@ class RadialSolution:
         -------
         numpy.ndarray
             The computational radii.
+
+        Raises
+        ------
+        ValueError
+            Radii not finite and >= 0.
 
         Examples
         --------
@@ -197,6 +207,11 @@ class RadialSolution:
         ----------
         R_max : float, optional
             Search R in (0, R_max] (default R_star).
+
+        Raises
+        ------
+        ValueError
+            R_max not > 0.
 
         Examples
         --------
@@ -321,6 +336,11 @@ class RadialSolution:
         -------
         (numpy.ndarray, numpy.ndarray)
             The exact nodes.
+
+        Raises
+        ------
+        ValueError
+            half_width not > 0.
 
         Examples
         --------
@@ -556,6 +576,11 @@ def radial_with_theta(rho, theta: float, R_star: float, dim: int = 2) -> RadialS
     -------
     RadialSolution
         The solution with that theta.
+
+    Raises
+    ------
+    ValueError
+        theta not > 0.
 
     Examples
     --------
