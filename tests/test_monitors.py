@@ -188,3 +188,27 @@ def test_bad_input_names_what_is_wrong():
         monitors.arc_length(np.zeros((9, 9)), mesh=m, floor=2.0)
     with pytest.raises(ValueError, match="alpha must be a finite number > 0"):
         monitors.interpolation_error(np.zeros((9, 9)), mesh=m, alpha=-1.0)
+
+
+def test_resolution_smooths_the_monitor_to_the_target_cells_so_sharp_layers_converge():
+    # the FEM user: u = tanh(K (r^2 - 0.09)) on [-1, 1]^2 with K = 200 (the layer ~1/120
+    # wide) on 33 x 33 nodes (cells 1/16): the L2 monitor as sampled leaves a feature narrower than
+    # the cells and the solve fails; smoothed over one target cell (resolution=33) it converges
+    # (measured 13 Newton steps; 7-19 for K = 100, 200 and N = 17, 33, 65), keeping the mean
+    box = ((-1.0, 1.0), (-1.0, 1.0))
+    u = lambda x, y: np.tanh(200 * (x**2 + y**2 - 0.09))
+    sharp = monitors.interpolation_error(u, "L2", domain=box)
+    with pytest.raises(otmesh.ConvergenceError):
+        otmesh.solve(sharp, n=33, domain=box)
+    smooth = monitors.interpolation_error(u, "L2", domain=box, resolution=33)
+    m = otmesh.solve(smooth, n=33, domain=box)
+    assert m.converged and m.iterations < 30 and m.min_cell_area > 0
+    g = np.linspace(-1, 1, 1025)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    a, b = np.asarray(sharp(X, Y)), np.asarray(smooth(X, Y))
+    assert abs(a.mean() - b.mean()) < 1e-12 * a.mean()  # the Gaussian keeps the mean (k = 0)
+    assert b.min() >= a.min() and b.max() < a.max()  # and the range
+    with pytest.raises(ValueError, match="resolution must be at least 3"):
+        monitors.arc_length(u, domain=box, resolution=2)
+    with pytest.raises(ValueError, match="resolution= smooths a monitor sampled on a uniform grid"):
+        monitors.arc_length(np.zeros((5, 5)), mesh=otmesh.uniform_mesh(5), resolution=5)

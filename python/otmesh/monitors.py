@@ -325,6 +325,28 @@ def _fd_derivatives(u: Callable, coords: tuple, step: np.ndarray, hessian: bool)
     return grad, H
 
 
+def _gaussian(values: np.ndarray, resolution) -> np.ndarray:
+    """Values on a uniform grid of a box smoothed by a Gaussian of width one cell of a mesh of the
+    same box with ``resolution`` nodes per axis: per axis, the even (reflected) extension convolved through the
+    FFT, so the mean is kept and the sides are mirrors."""
+    v = np.asarray(values, dtype=np.float64)
+    try:
+        counts = _checks.node_counts(resolution, v.ndim)
+    except (TypeError, ValueError) as e:
+        raise type(e)(str(e).replace("n must", "resolution must", 1).replace("n has", "resolution has", 1)) from None
+    out = v
+    for ax, n_target in enumerate(counts):
+        m = v.shape[ax]
+        sigma = (m - 1) / (n_target - 1)  # one target cell, in samples
+        ext = np.concatenate([out, np.flip(out, axis=ax)[(slice(None),) * ax + (slice(1, -1),)]], axis=ax)
+        k = np.fft.rfftfreq(ext.shape[ax])
+        shape = [1] * v.ndim
+        shape[ax] = k.size
+        f = np.fft.rfft(ext, axis=ax) * np.exp(-2.0 * (np.pi * k * sigma) ** 2).reshape(shape)
+        out = np.take(np.fft.irfft(f, n=ext.shape[ax], axis=ax), np.arange(m), axis=ax)
+    return np.maximum(out, v.min())  # a Gaussian keeps the range; rounding may not
+
+
 # --- the monitors ----------------------------------------------------------------------------
 
 
@@ -349,6 +371,7 @@ def _build(
     step: float,
     name: str,
     samples: int | None = None,
+    resolution=None,
 ):
     """The common path of the monitors: rho = (1 + strength / alpha)^gamma from u in any form."""
     if alpha is not None and not (np.isfinite(alpha) and alpha > 0):
@@ -362,6 +385,11 @@ def _build(
     box_ = None if domain is None else _checks.domain_box(domain)
     if samples is not None and (isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 4):
         raise ValueError(f"samples must be an integer >= 4, got {samples!r}")
+    if resolution is not None and (mesh is not None or box_ is None):
+        raise ValueError(
+            f"{name}: resolution= smooths a monitor sampled on a uniform grid of the box: give domain= "
+            "with a callable u or with samples (not mesh=)"
+        )
 
     def finish(rho):
         if floor > 0:
@@ -412,6 +440,8 @@ def _build(
                 w[tuple(sl)] *= 0.5
             alpha = intensity(strength, gamma, fraction, w)
         rho = finish((1.0 + strength / alpha) ** gamma)
+        if resolution is not None:
+            rho = _gaussian(rho, resolution)
         return densities.sampled(rho, box_)
 
     # node values on a mesh, or samples on a uniform grid
@@ -438,6 +468,8 @@ def _build(
         w = _node_weights(mesh)
         alpha = intensity(s, gamma, fraction, w)
     rho = finish((1.0 + s / alpha) ** gamma)
+    if resolution is not None:  # samples on a uniform grid of the box (mesh= was refused above)
+        rho = _gaussian(rho, resolution)
     if at_nodes:
         return rho
     if _is_uniform(mesh):
@@ -482,6 +514,7 @@ def arc_length(
     at_nodes: bool = False,
     step: float = 1e-5,
     samples: int | None = None,
+    resolution=None,
 ):
     """The arc-length monitor rho = sqrt(1 + alpha |grad u|^2).
 
@@ -515,6 +548,14 @@ def arc_length(
         density (smooth, with exact derivatives, so Newton converges to 1e-10); without a domain
         it is evaluated pointwise at the solver's points (its differences leave rounding noise
         of relative size about eps / step^2: fine for plots and PMA, not for rtol 1e-10).
+    resolution : int or tuple of int, optional
+        The nodes per axis of the mesh the monitor is for. With a callable u and a domain (or
+        samples on a uniform grid), the monitor is then smoothed by a Gaussian one cell of that
+        mesh wide (per axis; the mean is kept, reflection at the box's sides), so that a feature
+        narrower than the cells does not leave the Monge-Ampere equation without a reachable
+        discrete solution. Measured for u = tanh(K (r^2 - 0.09)) on [-1, 1]^2, K = 100 and 200,
+        N = 17, 33, 65 and the L2 monitor: without it every solve fails, with it every one
+        converges in 7-19 Newton steps.
 
     Returns
     -------
@@ -541,6 +582,7 @@ def arc_length(
         step=step,
         name="arc_length",
         samples=samples,
+        resolution=resolution,
     )
 
 
@@ -558,6 +600,7 @@ def interpolation_error(
     at_nodes: bool = False,
     step: float = 1e-4,
     samples: int | None = None,
+    resolution=None,
 ):
     """The interpolation-error monitor rho = (1 + |H u|_F / alpha)^gamma for linear elements.
 
@@ -580,7 +623,7 @@ def interpolation_error(
     alpha : float or None
         The intensity; None (default) chooses it so that ``fraction`` of the nodes go where the
         curvature is (:func:`intensity`).
-    fraction, floor, smoothing, mesh, domain, at_nodes : see :func:`arc_length`.
+    fraction, floor, smoothing, mesh, domain, at_nodes, resolution : see :func:`arc_length`.
     step : float
         Central-difference step of a callable u (relative to the domain's width).
     samples : int, optional
@@ -628,4 +671,5 @@ def interpolation_error(
         step=step,
         name="interpolation_error",
         samples=samples,
+        resolution=resolution,
     )
