@@ -206,8 +206,18 @@ def test_resolution_smooths_the_monitor_to_the_target_cells_so_sharp_layers_conv
     g = np.linspace(-1, 1, 1025)
     X, Y = np.meshgrid(g, g, indexing="ij")
     a, b = np.asarray(sharp(X, Y)), np.asarray(smooth(X, Y))
-    assert abs(a.mean() - b.mean()) < 1e-12 * a.mean()  # the Gaussian keeps the mean (k = 0)
+    assert abs(a.mean() - b.mean()) < 1e-12 * a.mean()  # the integral (rho = 1 at the sides here)
     assert b.min() >= a.min() and b.max() < a.max()  # and the range
+    # the same smoothing in 3-D (one code path per axis): samples on a uniform grid keep their mean
+    box3 = ((0.0, 1.0),) * 3
+    g3 = np.linspace(0, 1, 17)
+    u3 = np.tanh(40 * (np.add.outer(np.add.outer(g3, g3), g3) - 1.5))
+    plain = monitors.arc_length(u3, domain=box3, at_nodes=True)
+    blurred = monitors.arc_length(u3, domain=box3, at_nodes=True, resolution=5)
+    w = np.ones(17)
+    w[[0, -1]] = 0.5  # the even extension keeps the trapezoid integral (its k = 0 mode) per axis
+    trap = lambda v: np.einsum("i,j,k,ijk->", w, w, w, v)
+    assert abs(trap(plain) - trap(blurred)) < 1e-12 * trap(plain) and blurred.max() < plain.max()
     with pytest.raises(ValueError, match="resolution must be at least 3"):
         monitors.arc_length(u, domain=box, resolution=2)
     with pytest.raises(ValueError, match="resolution= smooths a monitor sampled on a uniform grid"):

@@ -192,28 +192,13 @@ def test_step_bound_is_enforced():
         law.remap(X, Y)
 
 
-@pytest.fixture(scope="module")
-def bl_ref():
-    return bl.run(160, 0.1, adaptive=False)
-
-
-def test_bl_uniform_runs_converge(bl_ref):
-    errs = [bl.l1_error(bl.run(n, 0.1, adaptive=False), bl_ref) for n in (20, 40, 80)]
-    orders = observed_orders(errs)
-    print("uniform BL L1 errors at t = 0.1 against 160 x 160:", errs, "orders", orders)
-    assert np.all(orders >= 0.8), orders  # first order or better with the fronts present
-
-
-def test_bl_adaptive_run_conserves_stays_in_range_and_beats_uniform(bl_ref):
+def test_bl_adaptive_run_conserves_and_stays_in_range():
+    # accuracy against the converged reference is tested at t = 0.4 below
     r = bl.run(40, 0.1, adaptive=True)
     assert abs(r.mass_error) < 1e-12  # no flux reaches the boundary before t = 0.5
     assert abs(r.outflow) < 1e-14 * r.mass0
     assert r.min_u >= -1e-8 and r.max_u <= 1 + 1e-8
     assert r.min_cell_area > 0  # every remap checks the new mesh; this is the smallest cell seen
-    e_adapt = bl.l1_error(r, bl_ref)
-    e_unif = bl.l1_error(bl.run(40, 0.1, adaptive=False), bl_ref)
-    print("t = 0.1, 40 x 40: adaptive L1", e_adapt, "uniform L1", e_unif)
-    assert e_adapt < e_unif
 
 
 @pytest.fixture(scope="module")

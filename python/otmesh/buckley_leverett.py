@@ -211,7 +211,7 @@ def _initial_mesh(n: int, monitor: Callable):
     m = solve(
         densities.from_callable(rho0), n=n + 1, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", rtol=1e-8, check=False
     )
-    return m if m.converged or m.min_cell_area > 0 else None
+    return m if m.min_cell_area > 0 else None
 
 
 def run(
@@ -264,7 +264,8 @@ def run(
         mesh (for these the initial mesh is uniform). Default: the disc of section 5.2, whose
         initial mesh is the Monge-Ampere mesh of the monitor of the disc smoothed over two cells.
     monitor : callable, optional
-        rho = monitor(ux, uy) from grad u at the nodes; default the arc-length monitor.
+        rho = monitor(ux, uy) from grad u at the nodes, used as given (``alpha`` and
+        ``max_compression`` shape the default monitor only).
     snapshot_times : sequence of float
         Times at which to keep a copy of (x, y, u) in ``result.snapshots``.
     progress : callable, optional
@@ -279,6 +280,8 @@ def run(
 
     Raises
     ------
+    ValueError
+        A bad argument (named), or a monitor that is not finite and > 0 on the initial data.
     MovingMeshError
         If the monitor returns non-positive values, or the mesh cannot be kept untangled even with
         ``max_pma_substeps`` PMA substeps. ``error.state`` is the last good state as a BLResult.

@@ -660,7 +660,7 @@ def make_figures(out: str, only: list | None = None, log=print, dpi: int = 110) 
     t_all = time.perf_counter()
     for k, label in enumerate(labels, 1):
         t0 = time.perf_counter()
-        fig, nums = FIGURES[label](cache)
+        fig, nums = render(label, cache)
         name = label.replace(":", "_") + ".png"
         fig.suptitle(label)
         fig.savefig(os.path.join(out, name), dpi=dpi, bbox_inches="tight")

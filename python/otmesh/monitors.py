@@ -328,7 +328,7 @@ def _fd_derivatives(u: Callable, coords: tuple, step: np.ndarray, hessian: bool)
 def _gaussian(values: np.ndarray, resolution) -> np.ndarray:
     """Values on a uniform grid of a box smoothed by a Gaussian of width one cell of a mesh of the
     same box with ``resolution`` nodes per axis: per axis, the even (reflected) extension convolved through the
-    FFT, so the mean is kept and the sides are mirrors."""
+    FFT, so the trapezoid integral is kept and the sides are mirrors."""
     v = np.asarray(values, dtype=np.float64)
     try:
         counts = _checks.node_counts(resolution, v.ndim)
@@ -551,7 +551,7 @@ def arc_length(
     resolution : int or tuple of int, optional
         The nodes per axis of the mesh the monitor is for. With a callable u and a domain (or
         samples on a uniform grid), the monitor is then smoothed by a Gaussian one cell of that
-        mesh wide (per axis; the mean is kept, reflection at the box's sides), so that a feature
+        mesh wide (per axis, reflected at the box's sides; its trapezoid integral is kept), so that a feature
         narrower than the cells does not leave the Monge-Ampere equation without a reachable
         discrete solution. Measured for u = tanh(K (r^2 - 0.09)) on [-1, 1]^2, K = 100 and 200,
         N = 17, 33, 65 and the L2 monitor: without it every solve fails, with it every one
