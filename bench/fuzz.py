@@ -123,6 +123,8 @@ def main(argv=None):
     p.add_argument("--max-n", type=int, default=257)
     p.add_argument("--rtol", type=float, default=1e-10)
     p.add_argument("--dim3", type=float, default=0.0, help="fraction of 3-D cases (n up to max-n / 2)")
+    p.add_argument("--density-points", type=int, default=None, help="density_points of otmesh.solve (default: auto)")
+    p.add_argument("--only", type=int, nargs="*", help="run only these case numbers (drawn as usual)")
     a = p.parse_args(argv)
     rng = np.random.default_rng(a.seed)
     counts = {"converged": 0, "ConvergenceError": 0, "defect": 0, "crash": 0}
@@ -130,9 +132,11 @@ def main(argv=None):
     for i in range(a.cases):
         three = rng.uniform() < a.dim3
         desc, rho, n, domain, bc = (random_case_3d if three else random_case)(rng, a.max_n)
+        if a.only and i not in a.only:
+            continue
         t0 = time.perf_counter()
         try:
-            m = otmesh.solve(rho, n=n, domain=domain, bc=bc, rtol=a.rtol)
+            m = otmesh.solve(rho, n=n, domain=domain, bc=bc, rtol=a.rtol, density_points=a.density_points)
             status, bad = "converged", check_mesh(m, a.rtol, True)
         except ConvergenceError as e:
             m = e.result
@@ -149,9 +153,10 @@ def main(argv=None):
         steps = m.iterations if m is not None else -1
         residual = m.residual if m is not None else float("nan")
         rows.append((seconds, residual, steps, status, i, desc))
-    total = a.cases
+    total = len(rows)
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "
+        f"density_points {a.density_points}, "
         f"n 17..{a.max_n} (3-D 9..{max(10, a.max_n // 2)}), rtol {a.rtol}"
     )
     for k, v in counts.items():
@@ -160,7 +165,8 @@ def main(argv=None):
     if conv:
         print(
             f"finest-grid Newton steps of converged cases: median {np.median([r[2] for r in conv]):.0f}, "
-            f"max {max(r[2] for r in conv)}"
+            f"max {max(r[2] for r in conv)}; {sum(r[2] >= 30 for r in conv)} took 30 or more "
+            f"({' '.join(str(r[4]) for r in conv if r[2] >= 30)})"
         )
     print("worst residuals:")
     for r in sorted(rows, key=lambda r: -(r[1] if math.isfinite(r[1]) else 1e300))[:5]:
@@ -168,6 +174,8 @@ def main(argv=None):
     print("slowest:")
     for r in sorted(rows, key=lambda r: -r[0])[:5]:
         print(f"  {r[0]:.2f} s  {r[3]}  case {r[4]}: {r[5]}")
+    failed = sorted(r[4] for r in rows if r[3] != "converged")
+    print("not converged:", " ".join(map(str, failed)))
     for d in defects[:20]:
         print("DEFECT", d)
 

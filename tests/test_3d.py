@@ -233,7 +233,7 @@ def test_pma_3d_reaches_the_newton_mesh():
     # PMA's steady state solves rho det(I + H_h phi) = const with the solver's differences, so with a
     # fixed density it converges to otmesh.solve's mesh
     rho = D.ring(5, 40, 0.2)
-    m = otmesh.solve(rho, n=17, domain=CUBE, rtol=1e-12)
+    m = otmesh.solve(rho, n=17, domain=CUBE, rtol=1e-12, density_points=1)  # PMA samples the nodes
     pma = otmesh.moving.PMA(n=17, domain=CUBE, eps=1.0, gamma=0.1)
     pma.relax(rho, dt=0.02, rtol=1e-13, max_steps=5000)  # explicit in (rho det)^(1/3): a stable step
     err = max(np.abs(a - b).max() for a, b in zip(pma.nodes, m.nodes))
@@ -281,10 +281,12 @@ def test_analysis_in_3d():
     assert np.allclose(q, s2.mean(-1) / np.prod(s2, -1) ** (1 / 3), rtol=1e-12)
     # u_i are eigenvectors: J u_i = sigma_i u_i for the positive definite J
     assert np.allclose(J @ ax.u1[..., None], ax.sigma1[..., None, None] * ax.u1[..., None], atol=1e-12)
-    # M = theta^(2/3) J^-T J^-1: det M = theta^2 / det(J)^2 = rho^2 (theta_h / theta)^2 on the
-    # discrete solution, and Q_a of J against its own M is 1
+    # M = theta^(2/3) J^-T J^-1: det M = theta^2 / det(J)^2 = rho_h^2 (theta / theta_h)^2 on the
+    # discrete solution (rho_h: rho as the solve sampled it, here dual-cell means: this ring,
+    # 1/50 wide, is not resolved by 33 nodes), and Q_a of J against its own M is 1
     M = A.metric_tensor(m)
-    rho = m.density(*m.nodes)
+    assert m.report.density_points == 3
+    rho = m.report.rho_h
     assert np.max(np.abs(np.linalg.det(M) / rho**2 - (m.theta / m.theta_h) ** 2)) < 1e-10
     assert np.max(np.abs(A.alignment(m, M) - 1)) < 1e-12
     s = A.summary(m)

@@ -123,10 +123,11 @@ def test_paper_values_of_section_3_2(shock1, shocks2):
     assert round(qs(1, 0), 2) == 9.19 and round(qs(0, 0), 2) == 1.57 and round(qs(1, 1), 2) == 1.13
 
 
-def _errors_against(lf, rho, sizes):
+def _errors_against(lf, rho, sizes, points=1):
+    # one scheme for every n (auto sampling would average rho on the coarser of these grids only)
     rms, mx = [], []
     for n in sizes:
-        m = otmesh.solve(rho, n=n, domain=UNIT, bc="periodic")
+        m = otmesh.solve(rho, n=n, domain=UNIT, bc="periodic", density_points=points)
         assert_untangled(m)
         XI, ETA = np.meshgrid(m.xi, m.eta, indexing="ij")
         xe, ye = lf.map(XI, ETA)
@@ -153,6 +154,15 @@ def test_solver_converges_to_two_shocks_at_second_order(shocks2):
     o_rms, o_max, rms, mx = _errors_against(shocks2, shocks2.density(), (64, 128, 256))
     print("two shocks: rms", rms, o_rms, "max", mx, o_max)
     assert np.all(o_rms >= 1.8), o_rms
+
+
+def test_dual_cell_means_converge_to_two_shocks_at_second_order(shocks2):
+    # the averaged scheme (density_points=3) is more accurate on the coarsest grid (rms 2.0e-3
+    # against 2.2e-3 at n = 64), so its observed order rises later: 1.69, 1.79, 1.88 measured for
+    # n = 64 .. 512, towards 2
+    o_rms, o_max, rms, mx = _errors_against(shocks2, shocks2.density(), (64, 128, 256, 512), 3)
+    print("two shocks, dual-cell means: rms", rms, o_rms, "max", mx, o_max)
+    assert np.all(o_rms >= 1.6) and np.all(np.diff(o_rms) > 0) and o_rms[-1] >= 1.85, o_rms
 
 
 def test_other_direction_and_callable_profile():

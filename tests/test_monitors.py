@@ -193,13 +193,16 @@ def test_bad_input_names_what_is_wrong():
 def test_resolution_smooths_the_monitor_to_the_target_cells_so_sharp_layers_converge():
     # the FEM user: u = tanh(K (r^2 - 0.09)) on [-1, 1]^2 with K = 200 (the layer ~1/120
     # wide) on 33 x 33 nodes (cells 1/16): the L2 monitor as sampled leaves a feature narrower than
-    # the cells and the solve fails; smoothed over one target cell (resolution=33) it converges
-    # (measured 13 Newton steps; 7-19 for K = 100, 200 and N = 17, 33, 65), keeping the mean
+    # the cells; sampled at the nodes the solve fails, averaged over the dual cells (the default)
+    # it converges, slowly (96 Newton steps measured); smoothed over one target cell
+    # (resolution=33) it converges fast (13 steps; 7-19 for K = 100, 200 and N = 17, 33, 65),
+    # keeping the mean
     box = ((-1.0, 1.0), (-1.0, 1.0))
     u = lambda x, y: np.tanh(200 * (x**2 + y**2 - 0.09))
     sharp = monitors.interpolation_error(u, "L2", domain=box)
     with pytest.raises(otmesh.ConvergenceError):
-        otmesh.solve(sharp, n=33, domain=box)
+        otmesh.solve(sharp, n=33, domain=box, density_points=1)
+    assert otmesh.solve(sharp, n=33, domain=box).converged
     smooth = monitors.interpolation_error(u, "L2", domain=box, resolution=33)
     m = otmesh.solve(smooth, n=33, domain=box)
     assert m.converged and m.iterations < 30 and m.min_cell_area > 0

@@ -20,7 +20,8 @@ RING = otmesh.densities.ring(10, 200, 0.25)
 
 def test_pma_with_a_fixed_density_converges_to_the_newton_mesh():
     # same discretisation: PMA's steady state rho det(I + H_h phi) = const is the solver's mesh
-    m = otmesh.solve(RING, n=33, domain=SQUARE)
+    # (PMA samples rho at the nodes: the solver's density_points=1)
+    m = otmesh.solve(RING, n=33, domain=SQUARE, density_points=1)
     pma = PMA(33, SQUARE, eps=1.0, gamma=0.1)
     steps = pma.relax(RING, dt=0.02, rtol=1e-13)  # explicit in (rho det)^(1/2): a stable step
     diff = max(np.abs(pma.x - m.x).max(), np.abs(pma.y - m.y).max())
@@ -30,7 +31,7 @@ def test_pma_with_a_fixed_density_converges_to_the_newton_mesh():
 
 def test_pma_periodic_and_mixed_conditions_converge_too():
     rho = otmesh.densities.sinusoid(20, 50, 0.2)
-    m = otmesh.solve(rho, n=(33, 25), domain=SQUARE, bc=("periodic", "neumann"))
+    m = otmesh.solve(rho, n=(33, 25), domain=SQUARE, bc=("periodic", "neumann"), density_points=1)
     pma = PMA((33, 25), SQUARE, bc=("periodic", "neumann"))
     pma.relax(rho, dt=0.02, rtol=1e-13)
     assert max(np.abs(pma.x - m.x).max(), np.abs(pma.y - m.y).max()) < 1e-9

@@ -6,11 +6,13 @@ import pytest
 import otmesh
 from otmesh.errors import ConvergenceError
 
-# A strong, off-centre bump on an odd-sized box (the reproducer of issue 10): plain Newton fails
-# on every grid and continuation in the strength needs about 140 Newton steps on the finest grid.
-# Before, the solve reported residual = inf and an invalid mesh, and dropped the iterate that had
-# reached 1e-12 at full strength. With a budget of 40 steps a grid, continuation cannot finish:
-# the failure path.
+# A strong, off-centre bump on an odd-sized box (the reproducer of issue 10). Before, plain Newton
+# failed on every grid, continuation in the strength needed about 140 Newton steps on the finest
+# grid, and the solve reported residual = inf and an invalid mesh, dropping the iterate that had
+# reached 1e-12 at full strength. Now (auto sampling averages rho on these grids, the far-field
+# Jacobian is upwinded) plain Newton converges at rtol 1e-10 in 23 finest-grid steps; at rtol
+# 1e-12, near this mesh's rounding level, a budget of 40 steps a grid ends in a failed
+# continuation: the failure path.
 HARD = dict(
     rho=otmesh.densities.ring(343.4, 10.97, 0.0, centre=(1.41, 0.5308)),
     n=64,
@@ -21,10 +23,12 @@ HARD = dict(
 
 
 def recomputed_residual(m) -> float:
-    """max |log rho(x) + log det J - log theta_h| from the returned mesh alone."""
+    """max |log rho_h + log det J - log theta_h| from the returned mesh (J from phi in numpy)
+    and rho as the solve sampled it (node values, or dual-cell means: tests/test_density_points.py
+    checks those against numpy)."""
     J = m.jacobian
     det = np.linalg.det(J)
-    rho = m.density(*m.nodes)
+    rho = m.density(*m.nodes) if m.report.density_points == 1 else m.report.rho_h
     return float(np.max(np.abs(np.log(rho) + np.log(det) - np.log(m.theta_h))))
 
 
@@ -52,7 +56,7 @@ def test_convergence_error_describes_the_mesh_it_carries():
     assert abs(err.result.residual - recomputed_residual(err.result)) <= err.result.report.rounding_level
 
 
-@pytest.mark.parametrize("cap", [1, 3, 30])
+@pytest.mark.parametrize("cap", [1, 3, 20])  # 23 steps converge (measured)
 def test_max_iterations_caps_every_grid(cap):
     m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], max_iterations=cap, check=False)
     assert not m.converged
@@ -68,10 +72,10 @@ def test_the_reproducer_reaches_full_strength():
     m = otmesh.solve(**args, check=False)
     assert m.status == "stagnated" and m.invalid_cells == 0
     assert m.residual <= m.report.rounding_level
-    # at the default rtol it converges, within the default budget of 200 steps a grid
+    # at the default rtol it converges, without continuation (23 steps measured)
     args["rtol"] = 1e-10
     m = otmesh.solve(**args)
-    assert m.converged and m.residual <= 1e-10 and m.iterations <= 200
+    assert m.converged and m.residual <= 1e-10 and m.iterations <= 30
 
 
 def test_converged_report_matches_its_mesh():

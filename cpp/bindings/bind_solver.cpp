@@ -22,6 +22,13 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
             "phi", [](const R& r) { return otmesh_bind::full_array(Layout<D>(r.grid), r.phi); },
             "phi on all nodes (periodic copies repeat), shape (n_0, ..., n_{D-1}), weighted mean zero")
         .def_readonly("log_theta_h", &R::log_theta_h)
+        .def_property_readonly(
+            "rho_h",
+            [](const R& r) -> py::object {
+                if (r.rho_h.size() != r.phi.size()) return py::none();
+                return otmesh_bind::full_array(Layout<D>(r.grid), r.rho_h);
+            },
+            "rho as the finest grid sampled it at the returned mesh (node values or dual-cell means), on all nodes")
         .def_readonly("residual", &R::residual, "max |F| at the returned phi")
         .def_readonly("iterations", &R::iterations, "Newton steps on the finest grid")
         .def_readonly("krylov_iterations", &R::krylov_iterations)
@@ -51,7 +58,7 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
         "solve_monge_ampere",
         [](const Grid<D>& g, std::shared_ptr<Density> rho, const NewtonOptions& opt, py::object callback,
            std::optional<CArray> phi0, std::optional<std::vector<CArray>> coarse_phi0,
-           std::optional<std::vector<double>> coarse_residual0) {
+           std::optional<std::vector<double>> coarse_residual0, std::optional<std::vector<int>> points0) {
             NewtonCallback cb = [callback](int level, int nlevels, int it, double res) {
                 py::gil_scoped_acquire gil;
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -74,16 +81,19 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
                     }
                 py::gil_scoped_release release;
                 return solve_monge_ampere<D>(g, *rho, start, opt_polled, cb, coarse_phi0 ? &coarse : nullptr,
-                                             coarse_residual0 ? &*coarse_residual0 : nullptr);
+                                             coarse_residual0 ? &*coarse_residual0 : nullptr,
+                                             points0 ? &*points0 : nullptr);
             }
             py::gil_scoped_release release;
             return solve_monge_ampere<D>(g, *rho, opt_polled, cb);
         },
         py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
         py::arg("phi0") = py::none(), py::arg("coarse_phi0") = py::none(), py::arg("coarse_residual0") = py::none(),
+        py::arg("points0") = py::none(),
         "Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), "
         "warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and "
-        "coarse_residual: nested iteration on the change; "
+        "coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, "
+        "each grid samples rho as before; "
         "falling back to the cold solve if Newton from the starts does not converge).");
     m.def("nested_grids", &nested_grids<D>, py::arg("grid"), py::arg("options"),
           "The grids of nested iteration, coarsest first.");
@@ -112,6 +122,7 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readwrite("coarsest_cells", &NewtonOptions::coarsest_cells)
         .def_readwrite("nested_ratio", &NewtonOptions::nested_ratio)
         .def_readwrite("coarse_rtol", &NewtonOptions::coarse_rtol)
+        .def_readwrite("density_points", &NewtonOptions::density_points)
         .def_readwrite("max_continuation_steps", &NewtonOptions::max_continuation_steps)
         .def_readwrite("continuation_newton", &NewtonOptions::continuation_newton)
         .def_readwrite("armijo", &NewtonOptions::armijo)
@@ -123,6 +134,7 @@ void otmesh_bind::bind_solver(py::module_& m) {
     py::class_<LevelReport>(m, "LevelReport", "What happened on one grid of the nested iteration.")
         .def_readonly("nodes", &LevelReport::nodes)
         .def_readonly("newton_iterations", &LevelReport::newton_iterations)
+        .def_readonly("density_points", &LevelReport::density_points)
         .def_readonly("krylov_iterations", &LevelReport::krylov_iterations)
         .def_readonly("continuation_steps", &LevelReport::continuation_steps)
         .def_readonly("residual", &LevelReport::residual)

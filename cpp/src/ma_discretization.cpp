@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "otmesh/geometry.hpp"
 #include "stencil_kernel.hpp"
@@ -12,11 +13,34 @@
 namespace otmesh {
 
 template <int D>
-MADiscretization<D>::MADiscretization(const Grid<D>& grid, const Density& density)
+MADiscretization<D>::MADiscretization(const Grid<D>& grid, const Density& density, int points)
     : layout_(std::make_shared<const Layout<D>>(grid)), density_(density) {
     require_dimension(density, D);
     xi_ = layout_->coordinates();
     for (int a = 0; a < D; ++a) any_periodic_ = any_periodic_ || grid.axis(a).bc == Boundary::Periodic;
+    set_points(points);
+}
+
+template <int D>
+void MADiscretization<D>::set_points(int points) {
+    if (points < 1 || points > 16)
+        throw std::invalid_argument("density points per axis must be in [1, 16], got " + std::to_string(points));
+    const Grid<D>& grid = layout_->grid();
+    points_ = points;
+    offsets_.clear();
+    if (points_ > 1) {
+        std::size_t Q = 1;
+        for (int a = 0; a < D; ++a) Q *= std::size_t(points_);
+        offsets_.resize(Q * D);
+        for (std::size_t q = 0; q < Q; ++q) {
+            std::size_t r = q;
+            for (int a = D - 1; a >= 0; --a) {
+                const int i = int(r % std::size_t(points_));
+                r /= std::size_t(points_);
+                offsets_[q * D + std::size_t(a)] = grid.axis(a).h() * ((i + 0.5) / points_ - 0.5);
+            }
+        }
+    }
 }
 
 namespace {
@@ -92,6 +116,11 @@ void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>&
     st.min_corner = cells.min_corner;
     st.admissible = cells.invalid == 0 && std::isfinite(cells.min_corner);
     if (!st.admissible) return;
+    if (points_ > 1) {
+        evaluate_averaged(gradient, st);
+        return;
+    }
+    st.dcell.clear();
     st.rho.resize(n);
     if (gradient) st.grad.resize(n * D);
     const double* pts = st.x.data();
@@ -103,6 +132,103 @@ void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>&
     }
     density_.evaluate(n, D, pts, st.rho.data(), gradient ? st.grad.data() : nullptr);
     check_density_values(st, n);
+}
+
+template <int D>
+void MADiscretization<D>::evaluate_averaged(bool gradient, MAState<D>& st) const {
+    const Layout<D>& lay = *layout_;
+    const Grid<D>& g = lay.grid();
+    const std::size_t n = lay.size();
+    const std::size_t Q = offsets_.size() / std::size_t(D);
+    const double wq = 1.0 / double(Q);
+    st.rho.resize(n);
+    if (gradient) {
+        st.grad.resize(n * D);
+        st.dcell.resize(n * NJ);
+    } else {
+        st.dcell.clear();
+    }
+    // chunks of nodes whose samples fit in a few MB; the density threads each batch itself
+    const std::size_t chunk = std::max<std::size_t>(64, (std::size_t(1) << 17) / Q);
+    const std::size_t cn = std::min(chunk, n);
+    qx_.resize(cn * Q * D);
+    qrho_.resize(cn * Q);
+    qsign_.resize(cn * Q * D);
+    if (gradient) qgrad_.resize(cn * Q * D);
+    double lo[D], len[D];
+    bool periodic[D];
+    for (int a = 0; a < D; ++a) {
+        lo[a] = g.axis(a).lo;
+        len[a] = g.axis(a).length();
+        periodic[a] = g.axis(a).bc == Boundary::Periodic;
+    }
+    for (std::size_t k0 = 0; k0 < n; k0 += chunk) {
+        const std::size_t k1 = std::min(n, k0 + chunk);
+        const std::ptrdiff_t m = std::ptrdiff_t(k1 - k0);
+#pragma omp parallel for schedule(static) if (m * std::ptrdiff_t(Q) > std::ptrdiff_t(kPointwiseParallel))
+        for (std::ptrdiff_t i = 0; i < m; ++i) {
+            const std::size_t k = k0 + std::size_t(i);
+            const double* xk = st.x.data() + k * D;
+            const double* jk = st.jac.data() + k * NJ;
+            for (std::size_t q = 0; q < Q; ++q) {
+                const double* s = offsets_.data() + q * D;
+                double* p = qx_.data() + (std::size_t(i) * Q + q) * D;
+                signed char* sg = qsign_.data() + (std::size_t(i) * Q + q) * D;
+                for (int a = 0; a < D; ++a) {
+                    double v = xk[a];
+                    for (int b = 0; b < D; ++b) v += jk[sym_index(D, a, b)] * s[b];
+                    // periodic: wrap; Neumann: fold into the box by reflections (period 2 L)
+                    const double L = periodic[a] ? len[a] : 2.0 * len[a];
+                    double r = (v - lo[a]) - L * std::floor((v - lo[a]) / L);
+                    signed char sign = 1;
+                    if (!periodic[a] && r > len[a]) {
+                        r = L - r;
+                        sign = -1;
+                    }
+                    p[a] = lo[a] + r;
+                    sg[a] = sign;
+                }
+            }
+        }
+        density_.evaluate(std::size_t(m) * Q, D, qx_.data(), qrho_.data(), gradient ? qgrad_.data() : nullptr);
+        std::size_t bad = 0;
+        for (std::size_t q = 0; q < std::size_t(m) * Q; ++q) {
+            const double r = qrho_[q];
+            if (!(r > 0.0) || !std::isfinite(r)) {
+                if (bad == 0) {
+                    std::ostringstream os;
+                    os << "density is not finite and positive at a sample point of a node's dual cell: x = (";
+                    for (int a = 0; a < D; ++a) os << (a ? ", " : "") << qx_[q * D + std::size_t(a)];
+                    os << ") with value " << r;
+                    throw std::invalid_argument(os.str());
+                }
+            }
+        }
+#pragma omp parallel for schedule(static) if (m * std::ptrdiff_t(Q) > std::ptrdiff_t(kPointwiseParallel))
+        for (std::ptrdiff_t i = 0; i < m; ++i) {
+            const std::size_t k = k0 + std::size_t(i);
+            const std::size_t b0 = std::size_t(i) * Q;
+            double r = 0.0;
+            for (std::size_t q = 0; q < Q; ++q) r += qrho_[b0 + q];
+            st.rho[k] = r * wq;
+            if (!gradient) continue;
+            double gk[D] = {};
+            double C[D][D] = {};
+            for (std::size_t q = 0; q < Q; ++q) {
+                const double* s = offsets_.data() + q * D;
+                for (int a = 0; a < D; ++a) {
+                    const double ga = qsign_[(b0 + q) * D + std::size_t(a)] * qgrad_[(b0 + q) * D + std::size_t(a)];
+                    gk[a] += ga;
+                    for (int b = 0; b < D; ++b) C[a][b] += ga * s[b];
+                }
+            }
+            for (int a = 0; a < D; ++a) {
+                st.grad[k * D + std::size_t(a)] = gk[a] * wq;
+                for (int b = a; b < D; ++b)
+                    st.dcell[k * NJ + std::size_t(sym_index(D, a, b))] = 0.5 * (C[a][b] + C[b][a]) * wq;
+            }
+        }
+    }
 }
 
 template <int D>
@@ -128,7 +254,7 @@ void MADiscretization<D>::residual(double t, double s, MAState<D>& st) const {
 
 template <int D>
 void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P,
-                                    bool stencil) const {
+                                    bool stencil, double upwind) const {
     if (P.size() != layout_->size() || P.pattern() != StencilPattern::Edges)
         P = Stencil<D, float>(layout_, StencilPattern::Edges);
     const std::size_t n = layout_->size();
@@ -175,10 +301,26 @@ void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperat
         const std::size_t k = std::size_t(kk);
         double A[NJ];
         sym_inverse<D>(st.jac.data() + k * NJ, st.det[k], A);
-        for (int q = 0; q < NJ; ++q) op.a_[std::size_t(q)][k] = A[q];
         const double tr = t / st.rho[k];
+        if (!st.dcell.empty()) {
+            // the dual-cell mean's dependence on J; the preconditioner keeps J^-1 where the
+            // sum would not be positive definite (FGMRES corrects for it)
+            double Af[NJ];
+            for (int q = 0; q < NJ; ++q) Af[q] = A[q] + tr * st.dcell[k * NJ + std::size_t(q)];
+            for (int q = 0; q < NJ; ++q) op.a_[std::size_t(q)][k] = Af[q];
+            if (sym_positive_definite<D>(Af))
+                for (int q = 0; q < NJ; ++q) A[q] = Af[q];
+        } else {
+            for (int q = 0; q < NJ; ++q) op.a_[std::size_t(q)][k] = A[q];
+        }
         double diag = 0.0;
         for (int a = 0; a < D; ++a) op.b_[std::size_t(a)][k] = tr * st.grad[k * D + std::size_t(a)];
+        if (upwind > 0.0)
+            for (int a = 0; a < D; ++a) {
+                const double add = upwind * 0.5 * std::abs(op.b_[std::size_t(a)][k]) * g.axis(a).h();
+                A[sym_index(D, a, a)] += add;
+                op.a_[std::size_t(sym_index(D, a, a))][k] += add;
+            }
         if (!stencil) continue;
         for (int a = 0; a < D; ++a) {
             const double bk = op.b_[std::size_t(a)][k];

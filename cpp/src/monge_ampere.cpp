@@ -88,6 +88,21 @@ using Clock = std::chrono::steady_clock;
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
 
+/// Points per axis of the dual-cell mean that auto sampling switches to (the error of the
+/// midpoint rule in the mean is 1/9 of the one-point rule's).
+constexpr int kAutoDensityPoints = 3;
+/// Auto sampling averages rho on a grid whose start mesh has its dual-cell means and node values
+/// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
+/// within a cell, the point values no longer stand for it).
+constexpr double kResolvedGap = 0.05;
+
+/// While max |F| is above this (far from the solution, outside Newton's quadratic range), the
+/// Jacobian gets the artificial diffusion |b_a| h_a / 2 along each axis (that of upwinding
+/// b . grad): with the density's gradient b large on the cell scale (cell Peclet number
+/// |b| h / 2 > 1 where a feature is a few cells wide), central differences make the Newton
+/// step oscillate and the admissible step shrinks to ~1% (measured: 0.009 against 0.26 with it).
+constexpr double kUpwindAbove = 1.0;
+
 /// A continuation step at full strength whose Newton steps ran out below this max |F| is
 /// converging (the path's own steps stop at 1e-4) and is let finish.
 constexpr double kOnTheWay = 1e-3;
@@ -126,7 +141,7 @@ public:
     LevelSolver(const Grid<D>& g, const Density& rho, const NewtonOptions& opt, int level, int nlevels,
                 const NewtonCallback& cb)
         : g_(g),
-          disc_(g, rho),
+          disc_(g, rho, opt.density_points > 0 ? opt.density_points : 1),
           opt_(opt),
           level_(level),
           nlevels_(nlevels),
@@ -138,6 +153,7 @@ public:
         SolveStatus status = SolveStatus::MaxIterations;
         int iterations = 0;
         double residual = 0.0;
+        bool contracting = false;  ///< the last step was a full Newton step that halved max |F|.
     };
 
     /// Newton from (phi, s) at strength t to max |F| <= max(tol, rel * (max |F| at the start))
@@ -181,7 +197,7 @@ public:
             // near the solution the operator changes by O(max |F|) between steps: the previous
             // step's preconditioner is as good, and its setup is skipped
             const bool rebuild = !mg_ || !(fmax < opt_.reuse_preconditioner) || last_t_ != t;
-            disc_.linearize(st_, t, op_, L_, rebuild);
+            disc_.linearize(st_, t, op_, L_, rebuild, fmax > kUpwindAbove ? 1.0 : 0.0);
             if (!mg_)
                 mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
             else if (rebuild)
@@ -263,6 +279,7 @@ public:
                 last_s_ = s;
                 return out;
             }
+            out.contracting = alpha == 1.0 && fnew < 0.5 * fmax;
             fprev = fmax;
         }
     }
@@ -304,6 +321,42 @@ public:
     /// I + H positive definite (see MADiscretization::max_admissible_step).
     double admissible_step(const Vector& delta) const { return disc_.max_admissible_step(st_, delta.data()); }
 
+    /// Sample rho at points^D points of each node's dual cell from now on (1: at the node).
+    void set_points(int points) {
+        disc_.set_points(points);
+        current_ = false;
+        last_t_ = -1.0;  // the preconditioner is rebuilt for the new operator
+    }
+    int points() const { return disc_.points(); }
+
+    /// How far rho's means over the dual cells of phi's mesh (at points^D points) are from its
+    /// values at the nodes: max |log(mean / value)| (inf if phi's mesh is not admissible).
+    double resolution_gap(const Vector& phi, int points) {
+        const int keep = disc_.points();
+        disc_.set_points(1);
+        disc_.evaluate(phi.data(), false, trial_);
+        double gap = INFINITY;
+        if (trial_.admissible) {
+            const Vector nodes = trial_.rho;
+            disc_.set_points(points);
+            disc_.evaluate(phi.data(), false, trial_);
+            if (trial_.admissible) {
+                gap = 0.0;
+                for (std::size_t k = 0; k < nodes.size(); ++k)
+                    gap = std::max(gap, std::abs(std::log(trial_.rho[k] / nodes[k])));
+            }
+        }
+        disc_.set_points(keep);
+        current_ = false;
+        return gap;
+    }
+
+    /// Evaluate the state of phi now (it is then the first Newton step's).
+    void refresh(const Vector& phi) {
+        disc_.evaluate(phi.data(), true, st_);
+        current_ = st_.admissible;
+    }
+
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
     void set_base(const Vector& phi) { disc_.set_base(phi); }
 
@@ -325,6 +378,7 @@ public:
     double initial_s(const Vector& phi) {
         // without the gradient: a density that fails is reported at the grid's own points
         disc_.evaluate(phi.data(), false, st_);
+        current_ = false;
         if (!st_.admissible) return 0.0;
         double m = 0.0;
         for (std::size_t k = 0; k < g_.size(); ++k) m += w_[k] * st_.rho[k];
@@ -410,6 +464,7 @@ struct WarmStart {
     const Vector* phi = nullptr;
     const std::vector<Vector>* coarse = nullptr;
     const std::vector<double>* coarse_residual = nullptr;  ///< what each coarse grid ended at
+    const std::vector<int>* points = nullptr;              ///< how each grid sampled rho (auto sampling keeps it)
 };
 
 template <int D>
@@ -437,7 +492,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         if (!warm_start.phi) return nullptr;
         return l == nl - 1 ? warm_start.phi : &(*warm_start.coarse)[std::size_t(l)];
     };
-    Vector change;  // the last grid's phi minus its start (warm nested iteration)
+    Vector change;                    // the last grid's phi minus its start (warm nested iteration)
+    double predicted_gap = INFINITY;  // auto sampling: the gap this grid is expected to have
     MongeAmpereResult<D> res;
     res.grid = grid;
     Vector phi;
@@ -462,6 +518,46 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
         const int plain_max = std::min(opt.max_iterations, 2 * opt.continuation_newton);
+        // auto sampling: a grid that keeps rho at the nodes (choose_points) gives plain Newton one
+        // continuation step's allowance; if that fails, rho is averaged over each node's dual
+        // cell from there on (the same start again, then continuation if need be)
+        const bool auto_points = opt.density_points == 0;
+        auto first_max = [&] {
+            return auto_points && solver.points() == 1 ? std::min(plain_max, opt.continuation_newton) : plain_max;
+        };
+        auto resample = [&](Vector& phi0, double& s0, const Vector& start_phi, double start_s, bool cold) {
+            if (!auto_points || solver.points() != 1 || rep.newton_iterations >= opt.max_iterations) return false;
+            solver.set_points(kAutoDensityPoints);
+            phi0 = start_phi;
+            s0 = cold ? solver.initial_s(phi0) : start_s;
+            return true;
+        };
+        // auto sampling: rho's means over the dual cells of the start's mesh are compared with its
+        // node values; a grid where they differ by more than kResolvedGap averages. The gap falls
+        // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
+        // that (its gap times (h / h_coarse)^2) is not tested (the test costs 3^D + 1 density
+        // evaluations, most of a Newton step's on a fine grid)
+        auto choose_points = [&](const Vector& phi0) {
+            if (warm_start.points && std::size_t(l) < warm_start.points->size()) {
+                // a warm start solves the previous solve's discrete problems
+                solver.set_points((*warm_start.points)[std::size_t(l)]);
+                solver.refresh(phi0);
+                return;
+            }
+            double gap = predicted_gap;
+            if (!(gap < kResolvedGap)) gap = solver.resolution_gap(phi0, kAutoDensityPoints);
+            solver.set_points(gap > kResolvedGap ? kAutoDensityPoints : 1);
+            solver.refresh(phi0);
+            predicted_gap = gap;
+            if (l + 1 < nl) {
+                double q2 = 0.0;
+                for (int a = 0; a < D; ++a) {
+                    const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
+                    q2 = std::max(q2, q * q);
+                }
+                predicted_gap *= q2;
+            }
+        };
         const Vector* start = start_of(l);
         if (start && l > 0 && !have_guess) start = nullptr;  // a coarser grid failed: cold from here
         if (have_guess || start) {
@@ -474,6 +570,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
             }
             solver.make_admissible(phi);
+            if (auto_points) choose_points(phi);
             // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
             if (start) s = solver.best_s();
             base = phi;
@@ -485,13 +582,31 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
                     shrink = std::max(shrink, q * q);
                 }
-            o = solver.newton(phi, s, 1.0, tol, plain_max, hist, finest ? 0.0 : kNestedFraction * shrink);
+            const Vector phi_start = phi;
+            const double s_start = s;
+            const double rel = finest ? 0.0 : kNestedFraction * shrink;
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel);
+            rep.newton_iterations += o.iterations;
+            if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
+                resample(phi, s, phi_start, s_start, false)) {
+                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
+                                  hist, rel);
+                rep.newton_iterations += o.iterations;
+            }
         } else {
             phi = filled(g.size(), 0.0);
+            if (auto_points) choose_points(phi);
             s = solver.initial_s(phi);
-            o = solver.newton(phi, s, 1.0, tol, plain_max, hist);
+            const Vector phi_start = phi;
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist);
+            rep.newton_iterations += o.iterations;
+            if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
+                resample(phi, s, phi_start, 0.0, true)) {
+                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
+                                  hist);
+                rep.newton_iterations += o.iterations;
+            }
         }
-        rep.newton_iterations += o.iterations;
         if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
             opt.max_continuation_steps > 0 && rep.newton_iterations < opt.max_iterations) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
@@ -523,9 +638,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 const double ctol = tn < 1.0 ? std::max(tol, 1e-4) : tol;
                 auto co = solver.newton(cphi, cs, tn, ctol, std::min(left, opt.continuation_newton), nullptr);
                 rep.newton_iterations += co.iterations;
-                if (tn == 1.0 && co.status == SolveStatus::MaxIterations && co.residual < kOnTheWay) {
-                    // the last step is converging, only not yet to rtol: let it finish
-                    const int more = opt.max_iterations - rep.newton_iterations;
+                if (co.status == SolveStatus::MaxIterations &&
+                    ((tn == 1.0 && co.residual < kOnTheWay) || co.contracting)) {
+                    // the last step is converging, only not yet to its target: let it finish (at
+                    // full strength near the solution with what is left of the budget, else with
+                    // one more step's allowance)
+                    int more = opt.max_iterations - rep.newton_iterations;
+                    if (!(tn == 1.0 && co.residual < kOnTheWay)) more = std::min(more, opt.continuation_newton);
                     if (more > 0) {
                         co = solver.newton(cphi, cs, tn, ctol, more, nullptr);
                         rep.newton_iterations += co.iterations;
@@ -566,6 +685,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
         }
         rep.krylov_iterations = solver.krylov_iterations();
+        rep.density_points = solver.points();
         rep.residual = o.residual;
         rep.converged = o.status == SolveStatus::Converged;
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -576,6 +696,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         const MAState<D>* final_state = nullptr;
         if (finest) {
             final_state = &solver.final_state(phi, s);
+            res.rho_h = final_state->rho;
             rounding = rounding_level(g, *final_state, solver.state(), max_abs(phi));
         }
         if (!base.empty()) parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + base[k]; });
@@ -593,6 +714,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;
             have_guess = false;
+            predicted_gap = INFINITY;
             res.levels.push_back(rep);
             continue;
         }
@@ -666,6 +788,7 @@ MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const
         w.coarse = &coarse_scaled;
     }
     w.coarse_residual = warm.coarse_residual;  // F is scale invariant
+    w.points = warm.points;
     MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb, w);
     res.grid = grid;
     for (double& v : res.phi) v *= s2;
@@ -686,7 +809,7 @@ template <int D>
 MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const Vector& phi0,
                                         const NewtonOptions& opt, const NewtonCallback& cb,
                                         const std::vector<Vector>* coarse_phi0,
-                                        const std::vector<double>* coarse_residual0) {
+                                        const std::vector<double>* coarse_residual0, const std::vector<int>* points0) {
     if (phi0.size() != grid.size()) throw std::invalid_argument("phi0: size does not match the grid's unknowns");
     for (double v : phi0)
         if (!std::isfinite(v)) throw std::invalid_argument("phi0 has non-finite values");
@@ -699,6 +822,10 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
     w.phi = &phi0;
     w.coarse = coarse_phi0;
     w.coarse_residual = coarse_residual0;
+    if (points0)
+        for (int p : *points0)
+            if (p < 1 || p > 16) throw std::invalid_argument("points0: density points per axis must be in [1, 16]");
+    w.points = points0;
     MongeAmpereResult<D> res = solve_scaled(grid, rho, warm, cb, w);
     if (res.status == SolveStatus::Converged || res.status == SolveStatus::Stagnated) {
         res.warm_started = true;
@@ -714,14 +841,14 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
     return cold;
 }
 
-#define OTMESH_SOLVER(D)                                                                                         \
-    template struct MongeAmpereResult<D>;                                                                        \
-    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const Vector&,           \
-                                                        const NewtonOptions&, const NewtonCallback&,             \
-                                                        const std::vector<Vector>*, const std::vector<double>*); \
-    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&,    \
-                                                        const NewtonCallback&);                                  \
-    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                         \
+#define OTMESH_SOLVER(D)                                                                                      \
+    template struct MongeAmpereResult<D>;                                                                     \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(                                                      \
+        const Grid<D>&, const Density&, const Vector&, const NewtonOptions&, const NewtonCallback&,           \
+        const std::vector<Vector>*, const std::vector<double>*, const std::vector<int>*);                     \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&, \
+                                                        const NewtonCallback&);                               \
+    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                      \
     template std::size_t solver_memory_estimate<D>(const Grid<D>&, const NewtonOptions&);
 OTMESH_SOLVER(2)
 OTMESH_SOLVER(3)

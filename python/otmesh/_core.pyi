@@ -255,6 +255,10 @@ class NewtonOptions:
     @armijo.setter
     def armijo(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
+    def density_points(self) -> int: ...
+    @density_points.setter
+    def density_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
     def coarse_rtol(self) -> float: ...
     @coarse_rtol.setter
     def coarse_rtol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
@@ -305,6 +309,8 @@ class LevelReport:
     @property
     def converged(self) -> bool: ...
     @property
+    def density_points(self) -> int: ...
+    @property
     def krylov_iterations(self) -> int: ...
     @property
     def newton_iterations(self) -> int: ...
@@ -341,6 +347,11 @@ class MongeAmpereResult2:
     def levels(self) -> list[LevelReport]: ...
     @property
     def log_theta_h(self) -> float: ...
+    @property
+    def rho_h(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        rho as the finest grid sampled it at the returned mesh (node values or dual-cell means), on all nodes
+        """
     @property
     def message(self) -> str: ...
     @property
@@ -401,6 +412,11 @@ class MongeAmpereResult3:
     def levels(self) -> list[LevelReport]: ...
     @property
     def log_theta_h(self) -> float: ...
+    @property
+    def rho_h(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        rho as the finest grid sampled it at the returned mesh (node values or dual-cell means), on all nodes
+        """
     @property
     def message(self) -> str: ...
     @property
@@ -767,9 +783,10 @@ def solve_monge_ampere(
     phi0: numpy.typing.NDArray[numpy.float64] | None = None,
     coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
     coarse_residual0: collections.abc.Sequence[float] | None = None,
+    points0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None,
 ) -> MongeAmpereResult2:
     """
-    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; falling back to the cold solve if Newton from the starts does not converge).
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload
@@ -781,9 +798,10 @@ def solve_monge_ampere(
     phi0: numpy.typing.NDArray[numpy.float64] | None = None,
     coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
     coarse_residual0: collections.abc.Sequence[float] | None = None,
+    points0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None,
 ) -> MongeAmpereResult3:
     """
-    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; falling back to the cold solve if Newton from the starts does not converge).
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload

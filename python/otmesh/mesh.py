@@ -383,6 +383,12 @@ class SolveReport:
         The mesh came from Newton started at a given phi (:class:`otmesh.MongeAmpereSolver`);
         False for a cold solve, also when a warm start was tried and the cold solve replaced it
         (the message says so).
+    density_points : int
+        How the finest grid sampled rho: 1 at the nodes (the paper's discretisation), m >= 2 as
+        its mean over each node's dual cell at m^d points (see :func:`otmesh.solve`).
+    rho_h : numpy.ndarray or None
+        rho as the finest grid sampled it at the returned mesh (node values or dual-cell means),
+        shape of the grid: the discrete equation is rho_h det(I + H_h phi) = theta_h.
 
     Examples
     --------
@@ -390,6 +396,8 @@ class SolveReport:
     >>> m = otmesh.solve(otmesh.densities.ring(5, 50, 0.25), n=17, domain=((-0.5, 0.5), (-0.5, 0.5)))
     >>> m.report.status, m.report.converged
     ('converged', True)
+    >>> m.report.density_points, m.report.rho_h.shape  # 17 nodes do not resolve this ring: means
+    (3, (17, 17))
     """
 
     residual: float
@@ -404,6 +412,8 @@ class SolveReport:
     rounding_level: float
     min_det: float
     warm_started: bool = False
+    density_points: int = 1
+    rho_h: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)

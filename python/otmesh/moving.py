@@ -134,6 +134,9 @@ def smooth(values, n=None, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", passes
 class PMA:
     """A mesh relaxed in time by PMA; step it with your own density values. 2-D or 3-D.
 
+    PMA samples rho at the nodes: with a fixed density its steady state is
+    ``otmesh.solve(rho, ..., density_points=1)``'s mesh.
+
     Parameters
     ----------
     n : int or tuple of int
@@ -531,7 +534,7 @@ class PMA:
         >>> pma = otmesh.moving.PMA(n=9)
         >>> rho = lambda x, y: 1 + 5 / np.cosh(50 * (x**2 + y**2 - 0.1)) ** 2
         >>> steps = pma.relax(rho, dt=0.05, rtol=1e-8)
-        >>> m = otmesh.solve(rho, n=9)
+        >>> m = otmesh.solve(rho, n=9, density_points=1)  # PMA samples rho at the nodes
         >>> float(abs(pma.x - m.x).max()) < 1e-6  # the same discretisation: the Newton mesh
         True
         """

@@ -178,8 +178,23 @@ def _check_memory(grid, opt) -> None:
         )
 
 
-def _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov, nested_ratio=None):
+def _options(
+    rtol,
+    max_iterations,
+    nested,
+    coarsest,
+    coarse_rtol,
+    continuation,
+    multigrid,
+    krylov,
+    nested_ratio=None,
+    density_points=None,
+):
     opt = _core.NewtonOptions()
+    if density_points is not None:
+        opt.density_points = _checks.integer(density_points, "density_points", 1)
+        if opt.density_points > 16:
+            raise ValueError(f"density_points must be at most 16 per axis, got {opt.density_points}")
     if nested_ratio is not None:
         r = _checks.finite(nested_ratio, "nested_ratio")
         if not r > 1:
@@ -223,6 +238,7 @@ def solve(
     continuation: bool = True,
     multigrid: dict | None = None,
     krylov: dict | None = None,
+    density_points: int | None = None,
 ) -> MeshResult:
     """Compute the optimal-transport mesh that equidistributes ``rho``, in 2-D or 3-D.
 
@@ -279,6 +295,17 @@ def solve(
         (1 = V, 2 = W), ``max_coarse`` (unknowns of the coarsest grid, 150).
     krylov : dict, optional
         ``restart`` (30) and ``max_iterations`` (300) of FGMRES.
+    density_points : int, optional
+        How the equation samples rho at a node. 1: rho(x) at the node (the paper's
+        discretisation). m >= 2: the mean of rho over the node's physical dual cell (the image of
+        the computational cell [-h/2, h/2]^d under the node's affine map, at its m^d sub-cell
+        midpoints), so that a feature narrower than the cells still reaches the nodes whose cells
+        it crosses; it differs from the node value by O(h^2) where rho is resolved, and the
+        scheme stays second order. None (default, auto): the mean at 3^d points on every grid
+        whose start mesh does not resolve rho (mean and node value more than 5% apart
+        somewhere), the node values elsewhere (and the mean from there on if Newton with them
+        fails); ``report.levels[i].density_points`` says which each grid used. Fix it for a
+        convergence study, so that every n solves the same scheme.
 
     Returns
     -------
@@ -306,7 +333,18 @@ def solve(
     ((17, 17, 17), True)
     """
     grid, box, bcs = make_grid(n, domain, bc)
-    opt = _options(rtol, max_iterations, nested, coarsest, coarse_rtol, continuation, multigrid, krylov, nested_ratio)
+    opt = _options(
+        rtol,
+        max_iterations,
+        nested,
+        coarsest,
+        coarse_rtol,
+        continuation,
+        multigrid,
+        krylov,
+        nested_ratio,
+        density_points,
+    )
     _check_memory(grid, opt)
     return _run(grid, box, bcs, as_density(rho), opt, None, check, callback, progress)
 
@@ -338,11 +376,11 @@ def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=N
     if phi0 is None:
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
     else:
-        phis, residuals = coarse if coarse else (None, None)
-        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals)
+        phis, residuals, points = coarse if coarse else (None, None, None)
+        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points)
     seconds = time.perf_counter() - t0
     if keep is not None:
-        keep[:] = [raw.coarse_phi, list(raw.coarse_residual)]
+        keep[:] = [raw.coarse_phi, list(raw.coarse_residual), [level.density_points for level in raw.levels]]
     phi = raw.phi
     nodes, _ = _core.map_geometry(grid, phi, False)
     report = SolveReport(
@@ -358,6 +396,8 @@ def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=N
         rounding_level=float(raw.rounding_level),
         min_det=float(raw.min_det),
         warm_started=bool(raw.warm_started),
+        density_points=int(raw.levels[-1].density_points) if raw.levels else 1,
+        rho_h=raw.rho_h,
     )
     result = MeshResult(
         nodes=tuple(nodes),
@@ -406,7 +446,7 @@ class MongeAmpereSolver:
         Start each solve from the previous one's mesh (default True).
     **options
         Any keyword option of :func:`otmesh.solve` (rtol, max_iterations, nested, coarsest,
-        nested_ratio, coarse_rtol, continuation, multigrid, krylov).
+        nested_ratio, coarse_rtol, continuation, multigrid, krylov, density_points).
 
     Raises
     ------
@@ -435,6 +475,7 @@ class MongeAmpereSolver:
         "continuation",
         "multigrid",
         "krylov",
+        "density_points",
     )
 
     def __init__(self, n=61, domain=((0.0, 1.0), (0.0, 1.0)), bc="neumann", *, warm: bool = True, **options):
@@ -454,6 +495,7 @@ class MongeAmpereSolver:
             o["multigrid"],
             o["krylov"],
             o["nested_ratio"],
+            o["density_points"],
         )
         _check_memory(self._grid, self._opt)
         if not isinstance(warm, bool):

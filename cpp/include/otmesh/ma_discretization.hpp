@@ -12,7 +12,18 @@
 ///
 ///     L delta = A : H_h delta + b . grad_h delta,   A = (I + H_h phi)^-1,  b = t grad(log rho),
 ///
-/// the exact derivative of F, so Newton converges quadratically. Krylov applies it matrix-free
+/// the exact derivative of F, so Newton converges quadratically.
+///
+/// With `points` = m >= 2, rho(xi + grad_h phi) is replaced by rho's mean over the node's
+/// physical dual cell, approximated by the node's affine map: the m^D midpoints s_q of the
+/// sub-cells of the computational dual cell prod_a [-h_a / 2, h_a / 2] are mapped to
+/// x + J s_q and rho is averaged there (Neumann ends reflect the points into the box, the
+/// even extension that the ghost nodes imply; periodic axes wrap them). A feature narrower than
+/// the cells then still reaches every node whose cell it crosses (with point values only the
+/// nodes on it see it), and a resolved density keeps its point values to O(h^2), so the scheme
+/// stays second order. The mean depends on J too: the linearisation gains
+/// A += t C / rho_bar with C = sym(sum_q w_q grad rho(x_q) s_q^T), and b = t sum_q w_q
+/// grad rho(x_q) / rho_bar. Krylov applies it matrix-free
 /// from its coefficient fields in double precision (NewtonOperator); multigrid smooths with the
 /// same operator as an `Edges` stencil (9 points in 2-D, 19 in 3-D) stored in float.
 
@@ -37,6 +48,7 @@ struct MAState {
     Vector det;               ///< det J.
     Vector rho;               ///< rho at the nodes (when admissible).
     Vector grad;              ///< grad rho (size() by D; when admissible and asked for).
+    Vector dcell;             ///< d rho / d J, packed (size() by NJ; with the gradient, m >= 2 only).
     Vector F;                 ///< residual (after residual()).
     double min_det = 0.0;     ///< min over nodes of det J.
     bool positive = false;    ///< J positive definite at every node.
@@ -69,9 +81,15 @@ template <int D>
 class MADiscretization {
 public:
     static constexpr int NJ = sym_size(D);
-    MADiscretization(const Grid<D>& grid, const Density& density);
+    /// rho sampled at the nodes (points = 1) or averaged over each node's dual cell at
+    /// points^D points (points >= 2).
+    MADiscretization(const Grid<D>& grid, const Density& density, int points = 1);
 
     const Grid<D>& grid() const { return layout_->grid(); }
+    /// Points per axis at which rho is sampled over a node's dual cell (1: at the node).
+    int points() const { return points_; }
+    /// Change how rho is sampled (states evaluated before describe the old discretisation).
+    void set_points(int points);
     const std::shared_ptr<const Layout<D>>& layout() const { return layout_; }
 
     /// Split the unknown as phi = phi_ref + psi: evaluate() then takes psi and adds the
@@ -86,9 +104,11 @@ public:
     void residual(double t, double s, MAState<D>& st) const;
     /// The linearisation of F at st (evaluated with gradient): the exact operator into op, and
     /// (when `stencil`) the same operator as a folded float stencil into P (the
-    /// preconditioner's fine level).
-    void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P,
-                   bool stencil = true) const;
+    /// preconditioner's fine level). upwind > 0 adds upwind * |b_a| h_a / 2 to A_aa (the
+    /// artificial diffusion of upwinding b . grad): an approximate Jacobian for far from the
+    /// solution, where the exact one's Newton step oscillates on a coarse mesh.
+    void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P, bool stencil = true,
+                   double upwind = 0.0) const;
     /// Largest alpha in (0, inf] with I + H_h(phi + a delta) positive definite at all nodes for
     /// all a in [0, alpha), given J at phi in st: at each node 1 / max(0, -mu_min), mu_min the
     /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp). Exact where it is below 1.25
@@ -106,6 +126,12 @@ private:
     Vector base_grad_, base_hess_;              ///< derivatives of phi_ref.
     Vector xi_;                                 ///< coordinates of the unknowns (size() by D).
     bool any_periodic_ = false;
+    int points_ = 1;
+    Vector offsets_;                          ///< the dual cell's sample offsets s_q (Q by D).
+    mutable Vector qx_, qrho_, qgrad_;        ///< sample points, values and gradients (one chunk).
+    mutable std::vector<signed char> qsign_;  ///< -1 where a reflection flipped an axis.
+
+    void evaluate_averaged(bool gradient, MAState<D>& st) const;
 };
 
 }  // namespace otmesh

@@ -44,6 +44,12 @@ struct NewtonOptions {
                                         ///< A grid that starts from a coarser one's solution stops
                                         ///< earlier, at a tenth of the residual the next grid is
                                         ///< predicted to start from, when that is larger.
+    int density_points = 0;             ///< rho at the nodes (1) or its mean over each node's dual cell
+                                        ///< at density_points^D points (>= 2; MADiscretization);
+                                        ///< 0 (auto): the mean at 3^D points on a grid whose start
+                                        ///< mesh does not resolve rho (means and node values more
+                                        ///< than 5% apart somewhere), else the node values, and
+                                        ///< the mean from there on if plain Newton with them fails.
     int max_continuation_steps = 200;   ///< continuation steps in t before giving up.
     int continuation_newton = 12;       ///< Newton steps allowed per continuation step.
     double armijo = 1e-4;               ///< sufficient-decrease constant of the line search.
@@ -81,6 +87,7 @@ struct LevelReport {
     double seconds = 0.0;        ///< wall time on this grid.
     bool converged = false;      ///< reached its target.
     bool skipped = false;        ///< could not be solved and was dropped from nested iteration.
+    int density_points = 1;      ///< how rho was sampled on this grid at the end (see NewtonOptions).
 };
 
 template <int D>
@@ -88,6 +95,8 @@ struct MongeAmpereResult {
     Grid<D> grid;                     ///< the finest grid.
     Vector phi;                       ///< phi at the unknowns of grid (weighted mean zero).
     double log_theta_h = 0.0;         ///< s = log theta_h, the discrete equidistribution constant.
+    Vector rho_h;                     ///< rho as the finest grid sampled it (node values or dual-cell
+                                      ///< means, levels.back().density_points) at phi's mesh.
     double residual = 0.0;            ///< max |F| at the returned phi.
     int iterations = 0;               ///< Newton steps on the finest grid.
     int krylov_iterations = 0;        ///< FGMRES iterations over all grids.
@@ -120,7 +129,8 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
 /// runs on the change: each grid starts from its previous phi plus the coarser grid's change,
 /// interpolated, each coarse grid solved to the residual of its previous solve
 /// (`coarse_residual0`, the previous coarse_residual); without them Newton runs on the finest
-/// grid alone. If that does not converge
+/// grid alone. `points0` (the previous levels' density_points) keeps auto sampling's choice
+/// per grid, so that an unchanged density is the same discrete problem. If that does not converge
 /// within `continuation_newton` steps per grid the cold solve runs instead, and its message
 /// says so; `warm_started` tells which mesh came back.
 template <int D>
@@ -128,7 +138,8 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
                                         const NewtonOptions& options = NewtonOptions(),
                                         const NewtonCallback& callback = NewtonCallback(),
                                         const std::vector<Vector>* coarse_phi0 = nullptr,
-                                        const std::vector<double>* coarse_residual0 = nullptr);
+                                        const std::vector<double>* coarse_residual0 = nullptr,
+                                        const std::vector<int>* points0 = nullptr);
 
 /// The grids of nested iteration for `grid`, coarsest first (the last is `grid`).
 template <int D>

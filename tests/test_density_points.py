@@ -1,0 +1,151 @@
+"""rho averaged over each node's dual cell (density_points): the same order, exact Newton, and a
+mesh for features narrower than the cells."""
+
+import numpy as np
+import pytest
+
+import otmesh
+from conftest import UNIT, assert_untangled, observed_orders
+from otmesh import densities as D
+from test_exact import _front_exact
+
+
+def _narrow_ring(n):
+    # a ring a quarter of a uniform cell wide: point values see it at a few nodes only
+    h, a = 1.0 / (n - 1), 0.3
+    return D.ring(300.0, 1.0 / (2 * a * 0.25 * h), a, centre=(0.5, 0.5))
+
+
+def test_front_second_order_with_dual_cell_means():
+    # the mean over a cell of width h differs from the point value by (h^2 / 24) rho'': the
+    # averaged scheme converges to the exact 1-D map at second order, like the point scheme
+    alpha, beta = 10.0, 40.0
+    rho = D.front(alpha, beta, normal=(1, 0), offset=0.5)
+    errors, gaps = [], []
+    for cells in (64, 128, 256):
+        m = otmesh.solve(rho, n=cells + 1, domain=UNIT, density_points=3)
+        p = otmesh.solve(rho, n=cells + 1, domain=UNIT, density_points=1)
+        assert_untangled(m)
+        assert m.report.levels[-1].density_points == 3
+        xe, theta = _front_exact(m.xi, alpha, beta)
+        errors.append(np.max(np.abs(m.x - xe[:, None])))
+        gaps.append(np.max(np.abs(m.x - p.x)))
+        assert m.theta == pytest.approx(theta, rel=1e-5)
+    print("errors", errors, "orders", observed_orders(errors), "gap to point values", gaps)
+    assert np.all(observed_orders(errors) >= 1.8), errors
+    # and the two schemes' meshes differ by O(h^2)
+    assert np.all(observed_orders(gaps) >= 1.8), gaps
+
+
+def test_newton_stays_quadratic_with_dual_cell_means():
+    # the linearisation includes d(mean)/dJ: the last steps square the residual (a Jacobian
+    # missing that term would converge linearly, at a fixed ratio)
+    m = otmesh.solve(D.ring(10, 200, 0.25), n=65, domain=((-0.5, 0.5),) * 2, density_points=3, rtol=1e-12)
+    h = m.report.history
+    k = np.flatnonzero(h < 1e-2)
+    assert len(k) >= 2
+    for i in k[:-1]:
+        # r_{k+1} <= C r_k^2 with C = 20 (measured 0.5-3); rounding floors it near 1e-13
+        assert h[i + 1] <= max(20 * h[i] ** 2, 1e-12), h
+
+
+def test_sub_cell_ring_gets_a_mesh_with_auto_sampling():
+    rho = _narrow_ring(33)
+    point = otmesh.solve(rho, n=33, domain=UNIT, density_points=1, check=False)
+    assert not point.converged  # the node-sampled problem: continuation stalls (measured)
+    assert point.min_cell_area > 0  # but what it returns is a valid mesh, said to be unconverged
+    m = otmesh.solve(rho, n=33, domain=UNIT)  # auto: switches to dual-cell means
+    assert m.converged and m.residual <= 1e-10
+    assert m.report.levels[-1].density_points == 3
+    assert_untangled(m)
+    # the ring is centred in the square: the mesh has the square's symmetries (the sample
+    # offsets are symmetric too), to the solver's tolerance
+    assert np.max(np.abs(m.x + m.x[::-1, :] - 1.0)) < 1e-8
+    assert np.max(np.abs(m.x - m.y.T)) < 1e-8
+    # and it resolves the ring: the smallest cells sit on it, many times smaller than uniform
+    areas = np.diff(m.x, axis=0)[:, :-1] * np.diff(m.y, axis=1)[:-1, :]
+    assert areas.min() < 0.2 / 32**2
+
+
+def test_auto_sampling_averages_where_the_grid_does_not_resolve_rho():
+    # the paper's ring (width ~1/100) on the nested grids of n = 257: the means over the start
+    # meshes' dual cells differ from the node values by 0.50, 0.14 on the 33- and 65-node grids
+    # (averaged) and by ~0.035, 0.009 on the finer ones (h^2: node values kept), measured
+    m = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2)
+    assert [level.density_points for level in m.report.levels] == [3, 3, 1, 1]
+    assert m.converged and m.iterations <= 5
+    # an explicit choice is kept on every grid
+    m1 = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2, density_points=1)
+    assert all(level.density_points == 1 for level in m1.report.levels)
+    # the finest grids solve the same discrete problem from different starts: the same mesh
+    assert np.max(np.abs(m1.x - m.x)) < 1e-9
+
+
+def test_dual_cell_means_on_periodic_and_3d_grids():
+    # periodic axes wrap the samples: a shock along (1, 1) on the periodic square, solved with
+    # means and with point values; the meshes differ by O(h^2) (measured gaps 7.9e-4, 2.2e-4,
+    # 5.8e-5 for n = 33, 65, 129: orders 1.8, 1.9)
+    rho = D.linear_shock(10, 20, (1, 1))
+    gaps = []
+    for n in (33, 65, 129):
+        p = otmesh.solve(rho, n=n, bc="periodic", density_points=1)
+        m = otmesh.solve(rho, n=n, bc="periodic", density_points=2)
+        assert m.converged
+        gaps.append(np.max(np.abs(m.x - p.x)))
+    assert np.all(observed_orders(gaps) >= 1.6), gaps
+    # 3-D, Neumann ends reflecting the samples: a centred ring gives a mesh symmetric in every
+    # axis, and the gap to point values shrinks with h (1.3e-2, 5.7e-3 at n = 17, 33: this ring,
+    # 0.1 wide, is not yet resolved at h = 1/16, so the ratio is below the asymptotic 4)
+    r3 = D.ring(10, 20, 0.25, centre=(0, 0, 0))
+    gaps = []
+    for n in (17, 33):
+        m3 = otmesh.solve(r3, n=n, domain=((-0.5, 0.5),) * 3, density_points=2)
+        p3 = otmesh.solve(r3, n=n, domain=((-0.5, 0.5),) * 3, density_points=1)
+        assert m3.converged and m3.report.levels[-1].density_points == 2
+        assert np.max(np.abs(m3.z + m3.z[:, :, ::-1])) < 1e-9
+        assert np.max(np.abs(m3.x - np.transpose(m3.z, (2, 1, 0)))) < 1e-9
+        gaps.append(np.max(np.abs(m3.z - p3.z)))
+    assert gaps[1] < 0.5 * gaps[0], gaps
+
+
+@pytest.mark.parametrize("bad", [0, 17, 2.5, "3"])
+def test_bad_density_points(bad):
+    with pytest.raises((ValueError, TypeError), match="density_points"):
+        otmesh.solve(D.constant(), n=9, density_points=bad)
+
+
+def _dual_cell_means(m, points):
+    """rho averaged at the points^2 sub-cell midpoints of each node's dual cell, mapped by the
+    node's J (numpy, independently of the C++): Neumann ends reflect, periodic axes wrap."""
+    J = m.jacobian
+    h = [ax[1] - ax[0] for ax in (m.xi, m.eta)]
+    box = [(ax[0], ax[-1]) for ax in (m.xi, m.eta)]
+    offs = (np.arange(points) + 0.5) / points - 0.5
+    total = np.zeros(m.x.shape)
+    for si in offs:
+        for sj in offs:
+            s = np.array([si * h[0], sj * h[1]])
+            p = [m.x + J[..., 0, :] @ s, m.y + J[..., 1, :] @ s]
+            for a, (lo, hi) in enumerate(box):
+                L = hi - lo
+                if m.bc[a] == "periodic":
+                    p[a] = lo + np.mod(p[a] - lo, L)
+                else:
+                    r = np.mod(p[a] - lo, 2 * L)
+                    p[a] = lo + np.where(r > L, 2 * L - r, r)
+            total += m.density(*p)
+    return total / points**2
+
+
+@pytest.mark.parametrize("case", ["neumann ring", "periodic shock"])
+def test_rho_h_is_the_dual_cell_mean_and_the_residual_is_the_meshs(case):
+    if case == "neumann ring":
+        m = otmesh.solve(_narrow_ring(33), n=33, domain=UNIT)
+    else:
+        m = otmesh.solve(D.linear_shock(10, 20, (1, 2)), n=(33, 25), bc="periodic", density_points=3)
+    assert m.report.density_points == 3
+    means = _dual_cell_means(m, 3)
+    assert np.max(np.abs(m.report.rho_h / means - 1)) < 1e-12
+    # the report's residual is that of rho_h det J = theta_h on the returned mesh
+    F = np.log(means) + np.log(np.linalg.det(m.jacobian)) - np.log(m.theta_h)
+    assert abs(np.max(np.abs(F)) - m.residual) < 1e-12 + m.report.rounding_level
