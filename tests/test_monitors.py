@@ -194,7 +194,7 @@ def test_resolution_smooths_the_monitor_to_the_target_cells_so_sharp_layers_conv
     # the FEM user: u = tanh(K (r^2 - 0.09)) on [-1, 1]^2 with K = 200 (the layer ~1/120
     # wide) on 33 x 33 nodes (cells 1/16): the L2 monitor as sampled leaves a feature narrower than
     # the cells; sampled at the nodes the solve fails, averaged over the dual cells (the default)
-    # it converges, slowly (96 Newton steps measured); smoothed over one target cell
+    # it converges, slowly (96-99 Newton steps measured); smoothed over one target cell
     # (resolution=33) it converges fast (13 steps; 7-19 for K = 100, 200 and N = 17, 33, 65),
     # keeping the mean
     box = ((-1.0, 1.0), (-1.0, 1.0))

@@ -67,11 +67,10 @@ def test_max_iterations_caps_every_grid(cap):
 
 def test_the_reproducer_reaches_full_strength():
     args = {k: v for k, v in HARD.items() if k != "max_iterations"}
-    # rtol 1e-12 is below this mesh's rounding level (det J ~ 1e-6 somewhere): continuation
-    # reaches t = 1 and stops there as stagnated, at a residual the report's level covers
+    # rtol 1e-12: continuation reaches t = 1 and stalls near 1e-12 (the rounding of the Newton
+    # unknown, eps |psi| / h^2); a fresh split phi = base + psi there converges (4.6e-14 measured)
     m = otmesh.solve(**args, check=False)
-    assert m.status == "stagnated" and m.invalid_cells == 0
-    assert m.residual <= m.report.rounding_level
+    assert m.converged and m.residual <= 1e-12 and m.invalid_cells == 0
     # at the default rtol it converges, without continuation (23 steps measured)
     args["rtol"] = 1e-10
     m = otmesh.solve(**args)

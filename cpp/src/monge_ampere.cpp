@@ -103,6 +103,9 @@ constexpr double kResolvedGap = 0.05;
 /// step oscillate and the admissible step shrinks to ~1% (measured: 0.009 against 0.26 with it).
 constexpr double kUpwindAbove = 1.0;
 
+/// Newton steps after a stall at the rounding level, from a fresh split phi = base + psi.
+constexpr int kPolishSteps = 4;
+
 /// A continuation step at full strength whose Newton steps ran out below this max |F| is
 /// converging (the path's own steps stop at 1e-4) and is let finish.
 constexpr double kOnTheWay = 1e-3;
@@ -518,20 +521,26 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
         const int plain_max = std::min(opt.max_iterations, 2 * opt.continuation_newton);
-        // auto sampling: a grid that keeps rho at the nodes (choose_points) gives plain Newton one
-        // continuation step's allowance; if that fails, rho is averaged over each node's dual
-        // cell from there on (the same start again, then continuation if need be)
+        // auto sampling: plain Newton from the grid's start with the sampling choose_points picked
+        // (node values get one continuation step's allowance, means twice that); if it fails, the
+        // other sampling from the same start (one allowance); if that fails too, continuation with
+        // the means (it reaches sub-cell features that node values never do, while node values
+        // converge where the means of long, thin cells tilted across a front make Newton stall:
+        // both measured on the reliability campaign)
         const bool auto_points = opt.density_points == 0;
+        bool resampled = false;
         auto first_max = [&] {
             return auto_points && solver.points() == 1 ? std::min(plain_max, opt.continuation_newton) : plain_max;
         };
         auto resample = [&](Vector& phi0, double& s0, const Vector& start_phi, double start_s, bool cold) {
-            if (!auto_points || solver.points() != 1 || rep.newton_iterations >= opt.max_iterations) return false;
-            solver.set_points(kAutoDensityPoints);
+            if (!auto_points || resampled || rep.newton_iterations >= opt.max_iterations) return false;
+            resampled = true;
+            solver.set_points(solver.points() == 1 ? kAutoDensityPoints : 1);
             phi0 = start_phi;
             s0 = cold ? solver.initial_s(phi0) : start_s;
             return true;
         };
+        auto second_max = [&] { return std::min(opt.continuation_newton, opt.max_iterations - rep.newton_iterations); };
         // auto sampling: rho's means over the dual cells of the start's mesh are compared with its
         // node values; a grid where they differ by more than kResolvedGap averages. The gap falls
         // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
@@ -587,10 +596,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const double rel = finest ? 0.0 : kNestedFraction * shrink;
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel);
             rep.newton_iterations += o.iterations;
-            if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-                resample(phi, s, phi_start, s_start, false)) {
-                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
-                                  hist, rel);
+            // (a stall at the rounding level is retried too: the other sampling's level differs)
+            if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, s_start, false)) {
+                o = solver.newton(phi, s, 1.0, tol, second_max(), hist, rel);
                 rep.newton_iterations += o.iterations;
             }
         } else {
@@ -600,10 +608,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const Vector phi_start = phi;
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist);
             rep.newton_iterations += o.iterations;
-            if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-                resample(phi, s, phi_start, 0.0, true)) {
-                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
-                                  hist);
+            // (a stall at the rounding level is retried too: the other sampling's level differs)
+            if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
+                o = solver.newton(phi, s, 1.0, tol, second_max(), hist);
                 rep.newton_iterations += o.iterations;
             }
         }
@@ -614,6 +621,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // strength is kept: it is returned if continuation does not reach t = 1.
             Vector cphi = filled(g.size(), 0.0), save, prev;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
+            const int plain_points = solver.points();
+            if (auto_points) solver.set_points(kAutoDensityPoints);
             solver.set_base({});
             int steps = 0;
             bool reached = false, predict = true;
@@ -679,10 +688,26 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 base.clear();
                 o = last;
             } else {
-                // keep the plain iterate, whose residual at t = 1 is known (o.residual)
+                // keep the plain iterate, whose residual at t = 1 is known (o.residual), with the
+                // sampling it was computed with
+                if (solver.points() != plain_points) solver.set_points(plain_points);
                 solver.set_base(base);
                 o.status = SolveStatus::ContinuationFailed;
             }
+        }
+        if (o.status == SolveStatus::Stagnated && o.residual > tol && rep.newton_iterations < opt.max_iterations) {
+            // a stall at the rounding level: that level is eps |psi| / h^2 for the unknown psi of
+            // phi = base + psi, so a fresh split at the current iterate (base + psi, psi = 0) lowers
+            // it; a few more steps from there
+            Vector nb(phi.size());
+            parallel_set(nb.size(), nb.data(), [&](std::size_t k) { return phi[k] + (base.empty() ? 0.0 : base[k]); });
+            base = std::move(nb);
+            solver.set_base(base);
+            phi = filled(g.size(), 0.0);
+            const int more = std::min(opt.max_iterations - rep.newton_iterations, kPolishSteps);
+            auto po = solver.newton(phi, s, 1.0, tol, more, hist);
+            rep.newton_iterations += po.iterations;
+            o = po;
         }
         rep.krylov_iterations = solver.krylov_iterations();
         rep.density_points = solver.points();
