@@ -191,17 +191,14 @@ void MADiscretization<D>::evaluate_averaged(bool gradient, MAState<D>& st) const
             }
         }
         density_.evaluate(std::size_t(m) * Q, D, qx_.data(), qrho_.data(), gradient ? qgrad_.data() : nullptr);
-        std::size_t bad = 0;
         for (std::size_t q = 0; q < std::size_t(m) * Q; ++q) {
             const double r = qrho_[q];
             if (!(r > 0.0) || !std::isfinite(r)) {
-                if (bad == 0) {
-                    std::ostringstream os;
-                    os << "density is not finite and positive at a sample point of a node's dual cell: x = (";
-                    for (int a = 0; a < D; ++a) os << (a ? ", " : "") << qx_[q * D + std::size_t(a)];
-                    os << ") with value " << r;
-                    throw std::invalid_argument(os.str());
-                }
+                std::ostringstream os;
+                os << "density is not finite and positive at a sample point of a node's dual cell: x = (";
+                for (int a = 0; a < D; ++a) os << (a ? ", " : "") << qx_[q * D + std::size_t(a)];
+                os << ") with value " << r;
+                throw std::invalid_argument(os.str());
             }
         }
 #pragma omp parallel for schedule(static) if (m * std::ptrdiff_t(Q) > std::ptrdiff_t(kPointwiseParallel))

@@ -334,6 +334,7 @@ public:
 
     /// How far rho's means over the dual cells of phi's mesh (at points^D points) are from its
     /// values at the nodes: max |log(mean / value)| (inf if phi's mesh is not admissible).
+    /// Evaluates into the trial state only.
     double resolution_gap(const Vector& phi, int points) {
         const int keep = disc_.points();
         disc_.set_points(1);
@@ -349,8 +350,7 @@ public:
                     gap = std::max(gap, std::abs(std::log(trial_.rho[k] / nodes[k])));
             }
         }
-        disc_.set_points(keep);
-        current_ = false;
+        disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
         return gap;
     }
 
@@ -546,26 +546,29 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
         // that (its gap times (h / h_coarse)^2) is not tested (the test costs 3^D + 1 density
         // evaluations, most of a Newton step's on a fine grid)
+        // (h_next / h)^2 of the coarsest axis refinement to the next grid (0 on the finest)
+        double shrink = 0.0;
+        if (!finest)
+            for (int a = 0; a < D; ++a) {
+                const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
+                shrink = std::max(shrink, q * q);
+            }
+        // the start's state (make_admissible, node values) is kept unless the sampling changes
+        auto use_points = [&](int p, const Vector& phi0) {
+            if (p == solver.points()) return;
+            solver.set_points(p);
+            solver.refresh(phi0);
+        };
         auto choose_points = [&](const Vector& phi0) {
             if (warm_start.points && std::size_t(l) < warm_start.points->size()) {
                 // a warm start solves the previous solve's discrete problems
-                solver.set_points((*warm_start.points)[std::size_t(l)]);
-                solver.refresh(phi0);
+                use_points((*warm_start.points)[std::size_t(l)], phi0);
                 return;
             }
             double gap = predicted_gap;
             if (!(gap < kResolvedGap)) gap = solver.resolution_gap(phi0, kAutoDensityPoints);
-            solver.set_points(gap > kResolvedGap ? kAutoDensityPoints : 1);
-            solver.refresh(phi0);
-            predicted_gap = gap;
-            if (l + 1 < nl) {
-                double q2 = 0.0;
-                for (int a = 0; a < D; ++a) {
-                    const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
-                    q2 = std::max(q2, q * q);
-                }
-                predicted_gap *= q2;
-            }
+            use_points(gap > kResolvedGap ? kAutoDensityPoints : 1, phi0);
+            predicted_gap = gap * shrink;
         };
         const Vector* start = start_of(l);
         if (start && l > 0 && !have_guess) start = nullptr;  // a coarser grid failed: cold from here
@@ -585,12 +588,6 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             base = phi;
             solver.set_base(base);
             phi = filled(g.size(), 0.0);
-            double shrink = 0.0;  // (h_fine / h)^2 of the coarsest axis refinement to the next grid
-            if (!finest)
-                for (int a = 0; a < D; ++a) {
-                    const double q = grids[std::size_t(l + 1)].axis(a).h() / g.axis(a).h();
-                    shrink = std::max(shrink, q * q);
-                }
             const Vector phi_start = phi;
             const double s_start = s;
             const double rel = finest ? 0.0 : kNestedFraction * shrink;
