@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -287,22 +288,37 @@ public:
         }
     }
 
-    /// Scale phi towards the identity (phi -> beta phi, beta in (0, 1]) until the map is
-    /// admissible: I + beta H is positive definite for all beta below the first crossing, so
-    /// start at 0.9 of it and halve while cells still fold. The state of the result is kept for
-    /// the first Newton step, which starts from it (set_base(phi) with a zero unknown is the same
-    /// map).
-    void make_admissible(Vector& phi) {
+    /// Make the start phi admissible by moving it towards a map known to be admissible, as
+    /// little as the folding cells require: phi -> anchor + beta (phi - anchor), beta in (0, 1].
+    /// The anchor is safe() when that map is admissible (the finer grid's convex interpolant of
+    /// the coarser solution, computed only when phi folds), else the identity (phi = 0). I + H(anchor + beta d) is
+    /// positive definite for every beta below the first crossing, so start at 0.9 of it and halve while cells still
+    /// fold. The state of the result is kept for the first Newton step, which starts from it (set_base(phi) with a zero
+    /// unknown is the same map).
+    void make_admissible(Vector& phi, const std::function<Vector()>& safe = {}) {
         disc_.evaluate(phi.data(), true, st_);
         current_ = st_.admissible;
         if (st_.admissible) return;
-        Vector zero = filled(phi.size(), 0.0), trial(phi.size());
-        disc_.evaluate(zero.data(), false, st_);
-        double beta = std::min(1.0, 0.9 * disc_.max_admissible_step(st_, phi.data()));
+        Vector anchor = safe ? safe() : Vector(), d(phi.size()), trial(phi.size());
+        bool anchored = false;
+        if (anchor.size() == phi.size()) {
+            disc_.evaluate(anchor.data(), true, st_);
+            anchored = st_.admissible;
+        }
+        if (!anchored) {
+            anchor = filled(phi.size(), 0.0);
+            disc_.evaluate(anchor.data(), false, st_);
+        }
+        for (std::size_t q = 0; q < phi.size(); ++q) d[q] = phi[q] - anchor[q];
+        double beta = std::min(1.0, 0.9 * disc_.max_admissible_step(st_, d.data()));
         for (int k = 0; k < 60; ++k, beta *= 0.5) {
-            for (std::size_t q = 0; q < phi.size(); ++q) trial[q] = beta * phi[q];
+            for (std::size_t q = 0; q < phi.size(); ++q) trial[q] = anchor[q] + beta * d[q];
             disc_.evaluate(trial.data(), true, st_);
             if (st_.admissible) break;
+        }
+        if (!st_.admissible) {  // (beta 2^-60: the anchor itself, admissible)
+            trial = anchor;
+            disc_.evaluate(trial.data(), true, st_);
         }
         current_ = st_.admissible;
         phi = trial;
@@ -575,13 +591,19 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         if (have_guess || start) {
             if (start && l == 0) {
                 phi = *start;
+                solver.make_admissible(phi);
             } else if (start) {
                 phi = interpolate_cubic(grids[std::size_t(l - 1)], change, g);
                 parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + (*start)[k]; });
+                solver.make_admissible(phi);
             } else {
-                phi = interpolate_cubic(grids[std::size_t(l - 1)], phi, g);
+                // the cubic interpolant folds cells where the coarser map's compression changes
+                // within a few cells; the convex one does not along the axes, and what of the
+                // cubic's accuracy the folding cells allow is kept on top of it
+                const Vector coarse = std::move(phi);
+                phi = interpolate_cubic(grids[std::size_t(l - 1)], coarse, g);
+                solver.make_admissible(phi, [&] { return interpolate_convex(grids[std::size_t(l - 1)], coarse, g); });
             }
-            solver.make_admissible(phi);
             if (auto_points) choose_points(phi);
             // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
             if (start) s = solver.best_s();

@@ -3,6 +3,7 @@
 // V-cycle's convergence factor, Newton solves of a few densities, and results that do not
 // depend on the number of threads. Each check states its number's reason.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #endif
 
 #include "otmesh/density.hpp"
+#include "otmesh/interpolate.hpp"
 #include "otmesh/monge_ampere.hpp"
 #include "otmesh/multigrid.hpp"
 #include "otmesh/stencil.hpp"
@@ -159,9 +161,85 @@ MongeAmpereResult<D> newton(const Grid<D>& g, const Density& rho, const std::str
     return res;
 }
 
+/// interpolate_convex, the start nested iteration falls back on where the cubic interpolant of
+/// the coarser map folds cells.
+void convex_interpolation() {
+    // a map compressed 20-fold beyond x = 0.5: P'' = 1 + phi'' drops from 1 to 0.05 at one node
+    // (phi built from its second differences, the Neumann ghost at x = 0 included)
+    const Grid<2> coarse = make_grid<2>({17, 9}, {Boundary::Neumann, Boundary::Neumann});
+    const Grid<2> fine = make_grid<2>({33, 17}, {Boundary::Neumann, Boundary::Neumann});
+    const double hc = coarse.axis(0).h(), hf = fine.axis(0).h();
+    std::vector<double> line(17);
+    line[0] = 0.0;
+    line[1] = 0.0;  // P'' = 1 at the wall: phi's even ghost gives 2 (phi_1 - phi_0) / h^2 = 0
+    for (int k = 1; k < 16; ++k)
+        line[std::size_t(k + 1)] =
+            2 * line[std::size_t(k)] - line[std::size_t(k - 1)] + ((k < 8 ? 1.0 : 0.05) - 1.0) * hc * hc;
+    Vector phi(coarse.size());
+    for (int i = 0; i < 17; ++i)
+        for (int j = 0; j < 9; ++j) phi[std::size_t(i * 9 + j)] = line[std::size_t(i)];
+    // min of P's second difference along x, per h^2, over the fine nodes of coarse nodes 1..13
+    // (the far end's even ghost does not fit this phi, whose slope there is not 0)
+    auto min_curvature = [&](const Vector& f) {
+        double lo = INFINITY;
+        for (int i = 2; i <= 26; ++i) {
+            const std::size_t k = std::size_t(i * 17 + 8);
+            lo = std::min(lo, 1.0 + (f[k - 17] - 2.0 * f[k] + f[k + 17]) / (hf * hf));
+        }
+        return lo;
+    };
+    const double cubic = min_curvature(interpolate_cubic(coarse, phi, fine));
+    const double convex = min_curvature(interpolate_convex(coarse, phi, fine));
+    // the cubic's second difference at the coarse node of the drop is (-1 + 6 (0.05) - 0.05) / 4
+    // = -0.1875: it folds the map there; the convex interpolant's are >= 0.05 (its curvatures are
+    // the smaller end's, and the kinks add)
+    check(std::abs(cubic + 0.1875) < 1e-9,
+          "convex interpolation: the cubic's second difference at a 20-fold drop is negative (" +
+              std::to_string(cubic) + ")");
+    check(convex >= 0.05 - 1e-12,
+          "convex interpolation: its second differences stay >= 0.05 (" + std::to_string(convex) + ")");
+    // exact for quadratics away from the ends (the even ghosts at x = 0 and y = 0 are those of
+    // a quadratic symmetric about them; the far ends are left out)
+    Vector q(coarse.size());
+    auto quad = [](double x, double y) { return 0.1 * x * x - 0.07 * y * y; };
+    for (int i = 0; i < 17; ++i)
+        for (int j = 0; j < 9; ++j) q[std::size_t(i * 9 + j)] = quad(coarse.axis(0).coord(i), coarse.axis(1).coord(j));
+    const Vector qf = interpolate_convex(coarse, q, fine);
+    double qerr = 0.0;
+    for (int i = 0; i < 29; ++i)
+        for (int j = 0; j < 13; ++j)
+            qerr = std::max(qerr,
+                            std::abs(qf[std::size_t(i * 17 + j)] - quad(fine.axis(0).coord(i), fine.axis(1).coord(j))));
+    check(qerr < 1e-14, "convex interpolation: exact for a quadratic (max error " + std::to_string(qerr) + ")");
+    // third order on smooth data (the curvature of each interval is O(h) off P''): the error on
+    // a smooth Neumann-compatible phi falls by about 8 per halving; asserted > 6
+    double prev = 0.0, ratio = 0.0;
+    for (int n : {17, 33, 65}) {
+        const Grid<2> c = make_grid<2>({n, n}, {Boundary::Neumann, Boundary::Neumann});
+        const Grid<2> f = make_grid<2>({2 * n - 1, 2 * n - 1}, {Boundary::Neumann, Boundary::Neumann});
+        auto smooth = [&](const Grid<2>& g, int i, int j) {
+            const double x = g.axis(0).coord(i) / g.axis(0).hi, y = g.axis(1).coord(j) / g.axis(1).hi;
+            const double pi = std::acos(-1.0);
+            return 0.03 * std::cos(pi * x) * std::cos(2 * pi * y);
+        };
+        Vector v(c.size());
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) v[std::size_t(i * n + j)] = smooth(c, i, j);
+        const Vector vf = interpolate_convex(c, v, f);
+        double err = 0.0;
+        const int m = 2 * n - 1;
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j) err = std::max(err, std::abs(vf[std::size_t(i * m + j)] - smooth(f, i, j)));
+        if (prev > 0.0) ratio = prev / err;
+        prev = err;
+    }
+    check(ratio > 6.0, "convex interpolation: error ratio per halving " + std::to_string(ratio) + " (third order: 8)");
+}
+
 }  // namespace
 
 int main() {
+    convex_interpolation();
     galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");
     galerkin_against_dense<3>(make_grid<3>({7, 6, 9}, {Boundary::Periodic, Boundary::Neumann, Boundary::Neumann}),
                               "3-D galerkin");
