@@ -96,6 +96,14 @@ constexpr int kAutoDensityPoints = 3;
 /// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
 /// within a cell, the point values no longer stand for it).
 constexpr double kResolvedGap = 0.05;
+/// On a grid started from a coarser grid's adapted mesh that may not resolve rho (the coarser
+/// grid's gap, times (h / h_coarse)^2, above kResolvedGap), auto sampling first tries node values
+/// for as long as Newton is in its fast regime (every step a full one that halves max |F|), and
+/// switches to the means, with their full allowance from the same start, at the first step that
+/// is not. An adapted start mostly converges so (measured on the 3-D ring (10, 200, 0.25) at
+/// 129^3, start 6% apart: node values 3.3 s, 27-point means 10.5 s, the same 4 Newton steps),
+/// and the means are kept for the starts that need them (issue 10's bump: node values stall
+/// within 12 steps, the means converge in 23).
 
 /// While max |F| is above this (far from the solution, outside Newton's quadratic range), the
 /// Jacobian gets the artificial diffusion |b_a| h_a / 2 along each axis (that of upwinding
@@ -162,7 +170,10 @@ public:
 
     /// Newton from (phi, s) at strength t to max |F| <= max(tol, rel * (max |F| at the start))
     /// within maxit steps. On return (phi, s) hold the last accepted iterate.
-    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0) {
+    /// With fast_only, a step that is not a full one halving max |F| ends the call (status
+    /// MaxIterations): a trial of a cheaper discretisation.
+    Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0,
+                   bool fast_only = false) {
         Outcome out;
         // the state of phi may already be at hand (make_admissible, initial_s)
         if (!current_) disc_.evaluate(phi.data(), true, st_);
@@ -284,6 +295,13 @@ public:
                 return out;
             }
             out.contracting = alpha == 1.0 && fnew < 0.5 * fmax;
+            if (fast_only && !out.contracting && fnew > tol) {
+                out.residual = fnew;
+                if (history) history->push_back(fnew);
+                out.status = SolveStatus::MaxIterations;
+                last_s_ = s;
+                return out;
+            }
             fprev = fmax;
         }
     }
@@ -575,16 +593,24 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             solver.set_points(p);
             solver.refresh(phi0);
         };
-        auto choose_points = [&](const Vector& phi0) {
+        // (returns true for a trial of node values on an adapted start: see kResolvedGap)
+        auto choose_points = [&](const Vector& phi0, bool adapted) {
             if (warm_start.points && std::size_t(l) < warm_start.points->size()) {
                 // a warm start solves the previous solve's discrete problems
                 use_points((*warm_start.points)[std::size_t(l)], phi0);
-                return;
+                return false;
             }
             double gap = predicted_gap;
+            if (adapted) {
+                // not tested (a means evaluation, most of a Newton step's cost): predicted
+                predicted_gap = gap * shrink;
+                use_points(1, phi0);
+                return !(gap <= kResolvedGap);
+            }
             if (!(gap < kResolvedGap)) gap = solver.resolution_gap(phi0, kAutoDensityPoints);
             use_points(gap > kResolvedGap ? kAutoDensityPoints : 1, phi0);
             predicted_gap = gap * shrink;
+            return false;
         };
         const Vector* start = start_of(l);
         if (start && l > 0 && !have_guess) start = nullptr;  // a coarser grid failed: cold from here
@@ -604,7 +630,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 phi = interpolate_cubic(grids[std::size_t(l - 1)], coarse, g);
                 solver.make_admissible(phi, [&] { return interpolate_convex(grids[std::size_t(l - 1)], coarse, g); });
             }
-            if (auto_points) choose_points(phi);
+            const bool trial = auto_points && choose_points(phi, true);
             // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
             if (start) s = solver.best_s();
             base = phi;
@@ -613,8 +639,17 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const Vector phi_start = phi;
             const double s_start = s;
             const double rel = finest ? 0.0 : kNestedFraction * shrink;
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel);
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial);
             rep.newton_iterations += o.iterations;
+            if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < opt.max_iterations) {
+                // node values left Newton's fast regime: the means, as if chosen up front
+                solver.set_points(kAutoDensityPoints);
+                phi = phi_start;
+                s = s_start;
+                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
+                                  hist, rel);
+                rep.newton_iterations += o.iterations;
+            }
             // (a stall at the rounding level is retried too: the other sampling's level differs)
             if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, s_start, false)) {
                 o = solver.newton(phi, s, 1.0, tol, second_max(), hist, rel);
@@ -622,7 +657,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
         } else {
             phi = filled(g.size(), 0.0);
-            if (auto_points) choose_points(phi);
+            if (auto_points) choose_points(phi, false);
             s = solver.initial_s(phi);
             const Vector phi_start = phi;
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist);

@@ -301,10 +301,12 @@ def solve(
         the computational cell [-h/2, h/2]^d under the node's affine map, at its m^d sub-cell
         midpoints), so that a feature narrower than the cells still reaches the nodes whose cells
         it crosses; it differs from the node value by O(h^2) where rho is resolved, and the
-        scheme stays second order. None (default, auto): the mean at 3^d points on every grid
-        whose start mesh does not resolve rho (mean and node value more than 5% apart
-        somewhere), the node values elsewhere (and the mean from there on if Newton with them
-        fails); ``report.levels[i].density_points`` says which each grid used. Fix it for a
+        scheme stays second order. None (default, auto): the mean at 3^d points on a grid
+        started from the identity whose mesh does not resolve rho (mean and node value more
+        than 5% apart somewhere); on a grid started from a coarser grid's mesh, node values for
+        as long as Newton converges fast with them (and where the coarser grid predicts them
+        resolved), else the mean; the other sampling if Newton with the first fails;
+        ``report.levels[i].density_points`` says which each grid used. Fix it for a
         convergence study, so that every n solves the same scheme.
 
     Returns
