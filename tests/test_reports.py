@@ -10,7 +10,7 @@ from otmesh.errors import ConvergenceError
 # failed on every grid, continuation in the strength needed about 140 Newton steps on the finest
 # grid, and the solve reported residual = inf and an invalid mesh, dropping the iterate that had
 # reached 1e-12 at full strength. Now (auto sampling averages rho on these grids, the far-field
-# Jacobian is upwinded) plain Newton converges at rtol 1e-10 in 23 finest-grid steps; at rtol
+# Jacobian is upwinded) plain Newton converges at rtol 1e-10 in 24 finest-grid steps; at rtol
 # 1e-12, near this mesh's rounding level, a budget of 40 steps a grid ends in a failed
 # continuation: the failure path.
 HARD = dict(
@@ -56,7 +56,7 @@ def test_convergence_error_describes_the_mesh_it_carries():
     assert abs(err.result.residual - recomputed_residual(err.result)) <= err.result.report.rounding_level
 
 
-@pytest.mark.parametrize("cap", [1, 3, 20])  # 23 steps converge (measured)
+@pytest.mark.parametrize("cap", [1, 3, 20])  # 24 steps converge (measured)
 def test_max_iterations_caps_every_grid(cap):
     m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], max_iterations=cap, check=False)
     assert not m.converged
@@ -71,10 +71,13 @@ def test_the_reproducer_reaches_full_strength():
     # unknown, eps |psi| / h^2); a fresh split phi = base + psi there converges (4.6e-14 measured)
     m = otmesh.solve(**args, check=False)
     assert m.converged and m.residual <= 1e-12 and m.invalid_cells == 0
-    # at the default rtol it converges, without continuation (23 steps measured)
+    # at the default rtol it converges, without continuation (24 steps measured: node values
+    # tried first on the finest grid's adapted start leave Newton's fast regime at their first
+    # step, and the dual-cell means take over from the same start)
     args["rtol"] = 1e-10
     m = otmesh.solve(**args)
     assert m.converged and m.residual <= 1e-10 and m.iterations <= 30
+    assert m.levels[-1].density_points == 3 and m.levels[-1].continuation_steps == 0
 
 
 def test_converged_report_matches_its_mesh():
