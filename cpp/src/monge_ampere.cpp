@@ -13,6 +13,7 @@
 #include "otmesh/reduce.hpp"
 #include "otmesh/stencil.hpp"
 #include "otmesh/symmetric.hpp"
+#include "otmesh/transfer.hpp"
 
 namespace otmesh {
 
@@ -72,10 +73,26 @@ std::size_t solver_memory_estimate(const Grid<D>& grid, const NewtonOptions& opt
     const double state = 2.0 * (D + nj + 1 + 1 + D + 1);
     const double base = D + nj;
     const double edges = D == 2 ? 9.0 : 19.0;
-    const double coarse = pow3(D) / (std::pow(2.0, D) - 1.0) + 3.0;
+    // the coarse levels' total size over the fine grid's, as multigrid coarsens (all axes of a
+    // grid of square cells: 1 / (2^D - 1); semi-coarsened thin cells: up to about 1)
+    double levels = 0.0;
+    for (Grid<D> c = grid; c.size() > std::size_t(opt.multigrid.max_coarse);) {
+        const std::array<bool, D> coarsen = coarsened_axes(c);
+        std::array<Axis, D> axes = c.axes;
+        bool any = false;
+        for (int a = 0; a < D; ++a)
+            if (coarsen[std::size_t(a)]) {
+                axes[std::size_t(a)] = Prolongation1D(c.axis(a), true).coarse;
+                any = true;
+            }
+        if (!any) break;
+        c = Grid<D>(axes);
+        levels += double(c.size()) / double(grid.size());
+    }
+    const double coarse = pow3(D) * levels + 3.0;
     const double krylov = 2.0 * opt.krylov.restart + 1.0;
     // the smoother's bfloat16 copy of every level's operator and its float diagonal (in doubles)
-    const double smooth = (2.0 * edges + 4.0) / 8.0 + (2.0 * pow3(D) + 4.0) / 8.0 / (std::pow(2.0, D) - 1.0);
+    const double smooth = (2.0 * edges + 4.0) / 8.0 + (2.0 * pow3(D) + 4.0) / 8.0 * levels;
     const double misc = 12.0 + D + nj;
     const double per_node = 8.0 * (state + base + edges + coarse + smooth + krylov + misc);
     return std::size_t(per_node * double(grid.size())) + (std::size_t(64) << 20);
@@ -145,6 +162,13 @@ void parallel_set(std::size_t n, double* y, F&& f) {
 #pragma omp parallel for schedule(static) if (n > 65536)
     for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) y[k] = f(std::size_t(k));
 }
+
+/// An accepted point (t, phi(t), s(t)) of a grid's continuation path in the strength.
+struct PathPoint {
+    double t = 0.0;
+    Vector phi;
+    double s = 0.0;
+};
 
 /// Newton's method with line search on one grid, for one strength t.
 template <int D>
@@ -536,6 +560,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     Vector phi;
     double s = 0.0;
     bool have_guess = false;
+    // the last grid's continuation path, when it needed one and converged: the next grid follows
+    // it (its points interpolated are the predictors of the same steps) if plain Newton fails
+    std::vector<PathPoint> path;
     for (int l = 0; l < nl; ++l) {
         const auto t0 = Clock::now();
         const Grid<D>& g = grids[std::size_t(l)];
@@ -551,6 +578,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
+        std::vector<PathPoint> this_path;
+        const bool follow = l > 0 && have_guess && !path.empty();
         Vector base;  // phi = base + (Newton's unknown)
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
@@ -650,8 +679,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                                   hist, rel);
                 rep.newton_iterations += o.iterations;
             }
-            // (a stall at the rounding level is retried too: the other sampling's level differs)
-            if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, s_start, false)) {
+            // (a stall at the rounding level is retried too: the other sampling's level differs;
+            // with a coarser path to follow, the path is cheaper than the other sampling)
+            if (!follow && o.status != SolveStatus::Converged && resample(phi, s, phi_start, s_start, false)) {
                 o = solver.newton(phi, s, 1.0, tol, second_max(), hist, rel);
                 rep.newton_iterations += o.iterations;
             }
@@ -679,18 +709,32 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (auto_points) solver.set_points(kAutoDensityPoints);
             solver.set_base({});
             int steps = 0;
-            bool reached = false, predict = true;
+            bool reached = false, predict = true, on_path = follow;
+            std::size_t next = 0;  // the coarser path's point to step to
             typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
                 const int left = opt.max_iterations - rep.newton_iterations;
                 if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
-                const double tn = std::min(1.0, t + dt);
+                if (on_path && next >= path.size()) on_path = false;
+                const double tn = on_path ? path[next].t : std::min(1.0, t + dt);
                 save = cphi;
                 save_s = cs;
-                // secant predictor along the path (phi(t), s(t)) through the last two accepted
-                // points; Newton corrects it (and falls back to the last point if it fails)
-                const bool predicted = predict && prev_t >= 0.0;
-                if (predicted) {
+                // on the coarser grid's path: its step from t to tn, interpolated, predicts this
+                // grid's; else the secant predictor along this grid's path (phi(t), s(t)) through
+                // the last two accepted points. Newton corrects it (and falls back to the last
+                // point if it fails)
+                const bool predicted = !on_path && predict && prev_t >= 0.0;
+                if (on_path) {
+                    Vector inc = path[next].phi;
+                    double ds = path[next].s;
+                    if (next > 0) {
+                        for (std::size_t k = 0; k < inc.size(); ++k) inc[k] -= path[next - 1].phi[k];
+                        ds -= path[next - 1].s;
+                    }
+                    const Vector d = interpolate_cubic(grids[std::size_t(l - 1)], inc, g);
+                    for (std::size_t k = 0; k < cphi.size(); ++k) cphi[k] += d[k];
+                    cs += ds;
+                } else if (predicted) {
                     // shortened where the extrapolated map would fold (the state at hand is the
                     // last point's)
                     for (std::size_t k = 0; k < cphi.size(); ++k) prev[k] = cphi[k] - prev[k];
@@ -720,18 +764,29 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     prev = save;
                     prev_s = save_s;
                     prev_t = t;
+                    if (on_path) {
+                        dt = tn - t;
+                        ++next;
+                    }
                     t = tn;
                     ++steps;
                     if (co.iterations <= 4) dt = std::min(1.0, 2.0 * dt);
                     last = co;
                     predict = true;
+                    this_path.push_back({tn, cphi, cs});
                 } else {
                     cphi = save;
                     cs = save_s;
-                    if (predicted)
+                    if (on_path) {
+                        // off the path: the same step once more from the last point, then as usual
+                        on_path = false;
+                        dt = tn - t;
+                        predict = false;
+                    } else if (predicted) {
                         predict = false;  // the same step once more from the last point
-                    else
+                    } else {
                         dt *= 0.5;
+                    }
                 }
                 reached = done && tn == 1.0;
             }
@@ -789,6 +844,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             res.coarse_phi.push_back(phi);
             res.coarse_residual.push_back(o.residual);
         }
+        // (a grid that converged without continuation leaves no path: the next one's plain
+        // Newton from its solution is then the usual start)
+        path = rep.converged && rep.continuation_steps > 0 ? std::move(this_path) : std::vector<PathPoint>{};
         if (!rep.converged && !finest) {
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;

@@ -126,8 +126,9 @@ template <int D>
 Transfer<D>::Transfer(std::shared_ptr<const Layout<D>> fine) : fine_(std::move(fine)) {
     const Grid<D>& g = fine_->grid();
     std::array<Axis, D> axes = g.axes;
+    const std::array<bool, D> coarsen = coarsened_axes(g);
     for (int a = 0; a < D; ++a) {
-        p_[std::size_t(a)] = Prolongation1D(g.axis(a), can_coarsen(g.axis(a)));
+        p_[std::size_t(a)] = Prolongation1D(g.axis(a), coarsen[std::size_t(a)]);
         axes[std::size_t(a)] = p_[std::size_t(a)].coarse;
         pass_[std::size_t(a)] = pass_weights(p_[std::size_t(a)], g.axis(a));
     }

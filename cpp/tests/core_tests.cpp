@@ -248,6 +248,13 @@ int main() {
                      "2-D Laplacian 129 x 128 periodic in y");
     vcycle_factor<3>(make_grid<3>({33, 25, 29}, {Boundary::Neumann, Boundary::Neumann, Boundary::Neumann}, 1.0 / 32),
                      "3-D Laplacian 33 x 25 x 29");
+    // cells 20 times longer than wide (a thin box): semi-coarsening keeps the factor of the
+    // isotropic case (coarsening every axis, 0.86 here and in the 3-D case below: measured)
+    vcycle_factor<2>(Grid<2>({Axis(129, 0.0, 1.0, Boundary::Neumann), Axis(33, 0.0, 5.0, Boundary::Neumann)}),
+                     "2-D Laplacian 129 x 33, cells 20:1");
+    vcycle_factor<3>(Grid<3>({Axis(9, 0.0, 8.0, Boundary::Neumann), Axis(65, 0.0, 1.0, Boundary::Neumann),
+                              Axis(17, 0.0, 4.0, Boundary::Periodic)}),
+                     "3-D Laplacian 9 x 65 x 17, cells 64:1:16");
 
     const Grid<2> g2 = make_grid<2>({65, 65}, {Boundary::Neumann, Boundary::Neumann});
     const RingDensity ring2(10.0, 200.0, 0.25, {0.5, 0.65});
