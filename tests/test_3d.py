@@ -269,7 +269,7 @@ def test_bad_input_in_3d(tmp_path):
 
 
 def test_analysis_in_3d():
-    m = otmesh.solve(D.ring(10, 100, 0.25), n=33, domain=CUBE)
+    m = otmesh.solve(D.ring(10, 100, 0.25), n=33, domain=CUBE, density_points=3)
     J = A.jacobian(m)
     assert J.shape == (33, 33, 33, 3, 3) and np.array_equal(J, np.swapaxes(J, -1, -2))  # J = Hess P
     q = A.skewness(m)
@@ -282,8 +282,8 @@ def test_analysis_in_3d():
     # u_i are eigenvectors: J u_i = sigma_i u_i for the positive definite J
     assert np.allclose(J @ ax.u1[..., None], ax.sigma1[..., None, None] * ax.u1[..., None], atol=1e-12)
     # M = theta^(2/3) J^-T J^-1: det M = theta^2 / det(J)^2 = rho_h^2 (theta / theta_h)^2 on the
-    # discrete solution (rho_h: rho as the solve sampled it, here dual-cell means: this ring,
-    # 1/50 wide, is not resolved by 33 nodes), and Q_a of J against its own M is 1
+    # discrete solution (rho_h: rho as the solve sampled it, here dual-cell means, asked for: this
+    # ring, 1/50 wide, is not resolved by 33 nodes), and Q_a of J against its own M is 1
     M = A.metric_tensor(m)
     assert m.report.density_points == 3
     rho = m.report.rho_h

@@ -121,6 +121,7 @@ def test_callable_called_on_whole_arrays():
 
     m = otmesh.solve(f, n=33, domain=((-1, 1), (-1, 1)))
     assert m.converged
-    # one call per residual evaluation: a few dozen calls, each on whole arrays of all nodes
+    # one call per residual evaluation: a few dozen calls, each on whole arrays of all nodes (of
+    # the 17 x 17 or the 33 x 33 grid of nested iteration)
     assert len(calls) < 100
-    assert all(s[0] >= 33 * 33 for s in calls)
+    assert all(s[0] >= 17 * 17 for s in calls)

@@ -19,7 +19,7 @@ BUMP = dict(
 
 
 def test_a_folding_interpolant_still_starts_from_the_coarse_mesh():
-    m = otmesh.solve(**BUMP)
+    m = otmesh.solve(**BUMP, coarsest=32)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     coarse, finest = m.levels
     assert coarse.converged and list(coarse.nodes) == [56, 25]

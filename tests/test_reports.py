@@ -9,16 +9,16 @@ from otmesh.errors import ConvergenceError
 # A strong, off-centre bump on an odd-sized box (the reproducer of issue 10). Before, plain Newton
 # failed on every grid, continuation in the strength needed about 140 Newton steps on the finest
 # grid, and the solve reported residual = inf and an invalid mesh, dropping the iterate that had
-# reached 1e-12 at full strength. Now (auto sampling averages rho on these grids, the far-field
-# Jacobian is upwinded) plain Newton converges at rtol 1e-10 in 24 finest-grid steps; at rtol
-# 1e-12, near this mesh's rounding level, a budget of 40 steps a grid ends in a failed
-# continuation: the failure path.
+# reached 1e-12 at full strength. Then (auto sampling averaging rho, the far-field Jacobian
+# upwinded) plain Newton converged at rtol 1e-10 in 24 finest-grid steps; now (grids inserted
+# between those of nested iteration, tests/test_grid_continuation.py) in 7, to 2.5e-13. A budget
+# of 8 steps a grid (the coarsest needs 14) ends unconverged: the failure path.
 HARD = dict(
     rho=otmesh.densities.ring(343.4, 10.97, 0.0, centre=(1.41, 0.5308)),
     n=64,
     domain=((0.0, 1.846), (0.0, 1.846)),
     rtol=1e-12,
-    max_iterations=40,
+    max_iterations=8,
 )
 
 
@@ -56,7 +56,7 @@ def test_convergence_error_describes_the_mesh_it_carries():
     assert abs(err.result.residual - recomputed_residual(err.result)) <= err.result.report.rounding_level
 
 
-@pytest.mark.parametrize("cap", [1, 3, 20])  # 24 steps converge (measured)
+@pytest.mark.parametrize("cap", [1, 3, 8])  # the coarsest grid converges in 14 steps (measured)
 def test_max_iterations_caps_every_grid(cap):
     m = otmesh.solve(HARD["rho"], n=HARD["n"], domain=HARD["domain"], max_iterations=cap, check=False)
     assert not m.converged
@@ -65,19 +65,21 @@ def test_max_iterations_caps_every_grid(cap):
     assert m.iterations <= cap
 
 
-def test_the_reproducer_reaches_full_strength():
+def test_the_reproducer_converges_without_continuation():
     args = {k: v for k, v in HARD.items() if k != "max_iterations"}
-    # rtol 1e-12: continuation reaches t = 1 and stalls near 1e-12 (the rounding of the Newton
-    # unknown, eps |psi| / h^2); a fresh split phi = base + psi there converges (4.6e-14 measured)
+    # rtol 1e-12, near this mesh's rounding level (eps |psi| / h^2): 7 finest-grid steps to 2.5e-13
+    # (measured), from a grid inserted below it
     m = otmesh.solve(**args, check=False)
     assert m.converged and m.residual <= 1e-12 and m.invalid_cells == 0
-    # at the default rtol it converges, without continuation (24 steps measured: node values
-    # tried first on the finest grid's adapted start leave Newton's fast regime at their first
-    # step, and the dual-cell means take over from the same start)
+    nodes = [tuple(level.nodes) for level in m.levels]
+    # nested iteration's grids (17, 33, 64 nodes a side), and between them the inserted ones
+    assert [v for v in nodes if v in [(17, 17), (33, 33), (64, 64)]] == [(17, 17), (33, 33), (64, 64)]
+    assert len(nodes) > 3 and nodes == sorted(nodes)
+    # the same 7 steps at the default rtol; no grid needs continuation in the strength
     args["rtol"] = 1e-10
     m = otmesh.solve(**args)
-    assert m.converged and m.residual <= 1e-10 and m.iterations <= 30
-    assert m.levels[-1].density_points == 3 and m.levels[-1].continuation_steps == 0
+    assert m.converged and m.residual <= 1e-10 and m.iterations <= 12
+    assert all(level.continuation_steps == 0 for level in m.levels)
 
 
 def test_converged_report_matches_its_mesh():

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -149,6 +150,47 @@ constexpr double kTolMargin = 0.1;
 /// interpolation to the finer grid brings back anyway; this fraction leaves at most a tenth of it.
 constexpr double kNestedFraction = 0.1;
 
+/// A Newton step the admissible step cuts below this fraction is crawling along the edge of the
+/// admissible set (measured on the reliability campaign: from a start too far from the solution,
+/// 12-24 such steps at 2-5% of the step, growing by 10-30% a step).
+constexpr double kCrawlingStep = 0.25;
+
+/// Newton stalls when kStalledSteps steps in a row are cut by the decrease test below kStalledStep
+/// (measured on the reliability campaign: the means of rho at a sub-cell front, 11 steps at
+/// 1e-2..1e-6 of the step moving max |F| from 0.072 to 0.071; node values then converged in 5).
+constexpr double kStalledStep = 1.0 / 32.0;
+constexpr int kStalledSteps = 3;
+
+/// Grids nested iteration may insert into one solve (continuation in the grid, see between_grids).
+constexpr int kMaxInsertedGrids = 8;
+/// between_grids splits an axis only if the finer grid has this many times the coarser one's
+/// cells: twice from a grid of nested iteration (refinement 2, then sqrt 2), not down to
+/// neighbours a cell apart, where a failed start is not the distance between the grids.
+constexpr double kMinSplitRatio = 1.3;
+
+/// A grid between a coarser and a finer one: each axis with at least two cells more on the finer
+/// grid gets the geometric mean of the two cell counts, the others the finer grid's. Inserted
+/// where Newton on the finer grid cannot start from the coarser grid's solution: a sharp feature
+/// the coarser grid under-resolves makes its map's interpolant fold cells of the finer grid, and
+/// the start that does not fold keeps only part of it (measured on the reliability campaign:
+/// those starts crawl at 1-5% of the Newton step for 12-24 steps; from a grid with half the
+/// refinement the same grids converge in a few). None if no axis can be split.
+template <int D>
+std::optional<Grid<D>> between_grids(const Grid<D>& coarse, const Grid<D>& fine) {
+    std::array<Axis, D> axes = fine.axes;
+    bool split = false;
+    for (int a = 0; a < D; ++a) {
+        const int cc = coarse.axis(a).n - 1, cf = fine.axis(a).n - 1;
+        const int m = int(std::lround(std::sqrt(double(cc) * double(cf))));
+        if (cf >= cc + 2 && double(cf) >= kMinSplitRatio * double(cc) && m > cc && m < cf) {
+            axes[std::size_t(a)] = fine.axis(a).with_nodes(m + 1);
+            split = true;
+        }
+    }
+    if (!split) return std::nullopt;
+    return Grid<D>(axes);
+}
+
 double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
 
 double norm2(const Vector& v) {
@@ -190,14 +232,16 @@ public:
         int iterations = 0;
         double residual = 0.0;
         bool contracting = false;  ///< the last step was a full Newton step that halved max |F|.
+        bool full = false;         ///< the last step was a full Newton step (past the damped phase).
     };
 
     /// Newton from (phi, s) at strength t to max |F| <= max(tol, rel * (max |F| at the start))
     /// within maxit steps. On return (phi, s) hold the last accepted iterate.
     /// With fast_only, a step that is not a full one halving max |F| ends the call (status
-    /// MaxIterations): a trial of a cheaper discretisation.
+    /// MaxIterations): a trial of a cheaper discretisation. With stop_crawling, so does a step the
+    /// admissible step cut below kCrawlingStep: a start too far for Newton (see between_grids).
     Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0,
-                   bool fast_only = false) {
+                   bool fast_only = false, bool stop_crawling = false) {
         Outcome out;
         // the state of phi may already be at hand (make_admissible, initial_s)
         if (!current_) disc_.evaluate(phi.data(), true, st_);
@@ -216,6 +260,7 @@ public:
         Vector rhs(n + 1), z(n + 1);
         Vector trial_phi(n), delta(n);
         double fprev = INFINITY;
+        int stalled = 0;  // consecutive steps the decrease test cut below kStalledStep
         for (int it = 0;; ++it) {
             const double fmax = max_abs(st_.F), f2 = norm2(st_.F);
             out.residual = fmax;
@@ -281,7 +326,7 @@ public:
             // --- line search: admissible (untangled) and sufficient decrease of ||F||_2
             const double amax = disc_.max_admissible_step(st_, delta.data());
             double alpha = amax > 1.0 ? 1.0 : 0.9 * amax;
-            bool accepted = false;
+            bool accepted = false, no_decrease = false;
             while (alpha >= opt_.min_step) {
 #pragma omp parallel for schedule(static) if (nn > 32768)
                 for (std::ptrdiff_t k = 0; k < nn; ++k)
@@ -293,12 +338,26 @@ public:
                         accepted = true;
                         break;
                     }
+                    no_decrease = true;
                 }
                 alpha *= 0.5;
             }
             ++out.iterations;
-            if (!accepted) {
+            // a step the decrease test cut below kStalledStep moves phi by next to nothing: a few
+            // in a row are a stall (the residual is not smooth enough there for Newton's model),
+            // not a slow start
+            stalled = accepted && no_decrease && alpha < kStalledStep ? stalled + 1 : 0;
+            if (!accepted || stalled >= kStalledSteps) {
                 out.status = fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed;
+                if (accepted) {
+                    // (the stalled step is kept: it decreased ||F||)
+                    const double mean = blocked_sum(n, [&](std::size_t k) { return w_[k] * trial_phi[k]; }) / volume_;
+                    parallel_set(n, phi.data(), [&](std::size_t k) { return trial_phi[k] - mean; });
+                    s += alpha * dsigma;
+                    std::swap(st_, trial_);
+                    out.residual = max_abs(st_.F);
+                    if (history) history->push_back(out.residual);
+                }
                 last_s_ = s;
                 return out;
             }
@@ -319,7 +378,9 @@ public:
                 return out;
             }
             out.contracting = alpha == 1.0 && fnew < 0.5 * fmax;
-            if (fast_only && !out.contracting && fnew > tol) {
+            out.full = alpha == 1.0;
+            if (((fast_only && !out.contracting) || (stop_crawling && amax < 1.0 && alpha < kCrawlingStep)) &&
+                fnew > tol) {
                 out.residual = fnew;
                 if (history) history->push_back(fnew);
                 out.status = SolveStatus::MaxIterations;
@@ -336,11 +397,12 @@ public:
     /// the coarser solution, computed only when phi folds), else the identity (phi = 0). I + H(anchor + beta d) is
     /// positive definite for every beta below the first crossing, so start at 0.9 of it and halve while cells still
     /// fold. The state of the result is kept for the first Newton step, which starts from it (set_base(phi) with a zero
-    /// unknown is the same map).
-    void make_admissible(Vector& phi, const std::function<Vector()>& safe = {}) {
+    /// unknown is the same map). Returns false when the anchor had to be the identity (safe() folds cells too): the
+    /// start then keeps only part of the map it was given.
+    bool make_admissible(Vector& phi, const std::function<Vector()>& safe = {}) {
         disc_.evaluate(phi.data(), true, st_);
         current_ = st_.admissible;
-        if (st_.admissible) return;
+        if (st_.admissible) return true;
         Vector anchor = safe ? safe() : Vector(), d(phi.size()), trial(phi.size());
         bool anchored = false;
         if (anchor.size() == phi.size()) {
@@ -364,6 +426,7 @@ public:
         }
         current_ = st_.admissible;
         phi = trial;
+        return anchored;
     }
 
     /// The state at (phi, s) for the equation itself (t = 1), evaluated into the solver's own
@@ -548,7 +611,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             return true;
         }();
     if (warm_start.phi && !warm_nested) grids = {grid};
-    const int nl = int(grids.size());
+    int nl = int(grids.size());
     auto start_of = [&](int l) -> const Vector* {
         if (!warm_start.phi) return nullptr;
         return l == nl - 1 ? warm_start.phi : &(*warm_start.coarse)[std::size_t(l)];
@@ -563,19 +626,31 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // the last grid's continuation path, when it needed one and converged: the next grid follows
     // it (its points interpolated are the predictors of the same steps) if plain Newton fails
     std::vector<PathPoint> path;
+    // continuation in the grid: a grid between the last solved one and the next, inserted where
+    // the next grid's Newton cannot start from the last one's solution (see between_grids);
+    // Newton steps the finest grid spent before a grid was inserted below it stay counted
+    std::optional<Grid<D>> pending;
+    int inserted = 0, carried = 0;
     for (int l = 0; l < nl; ++l) {
+        if (pending) {
+            grids.insert(grids.begin() + l, *pending);
+            pending.reset();
+            nl = int(grids.size());
+        }
         const auto t0 = Clock::now();
         const Grid<D>& g = grids[std::size_t(l)];
         const bool finest = l == nl - 1;
         double tol = finest ? opt.rtol : std::max(opt.rtol, opt.coarse_rtol);
         // a warm coarse grid is solved as far as its previous solve went, no further: with an
         // unchanged density it does not move, and its change is the density's change alone
+        // (twice as far: theta_h is refitted to the start, which moves max |F| by up to its size)
         if (warm_nested && !finest && warm_start.coarse_residual &&
             warm_start.coarse_residual->size() == warm_start.coarse->size())
-            tol = std::max(tol, (*warm_start.coarse_residual)[std::size_t(l)]);
+            tol = std::max(tol, 2.0 * (*warm_start.coarse_residual)[std::size_t(l)]);
         LevelSolver<D> solver(g, rho, opt, l, nl, cb);
         LevelReport rep;
         for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
+        if (finest) rep.newton_iterations = carried;
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
         std::vector<PathPoint> this_path;
@@ -593,7 +668,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         const bool auto_points = opt.density_points == 0;
         bool resampled = false;
         auto first_max = [&] {
-            return auto_points && solver.points() == 1 ? std::min(plain_max, opt.continuation_newton) : plain_max;
+            const int m =
+                auto_points && solver.points() == 1 ? std::min(plain_max, opt.continuation_newton) : plain_max;
+            return std::min(m, opt.max_iterations - rep.newton_iterations);
         };
         auto resample = [&](Vector& phi0, double& s0, const Vector& start_phi, double start_s, bool cold) {
             if (!auto_points || resampled || rep.newton_iterations >= opt.max_iterations) return false;
@@ -624,9 +701,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         };
         // (returns true for a trial of node values on an adapted start: see kResolvedGap)
         auto choose_points = [&](const Vector& phi0, bool adapted) {
-            if (warm_start.points && std::size_t(l) < warm_start.points->size()) {
-                // a warm start solves the previous solve's discrete problems
-                use_points((*warm_start.points)[std::size_t(l)], phi0);
+            if (warm_start.points && !warm_start.points->empty() &&
+                (!warm_nested || std::size_t(l) < warm_start.points->size())) {
+                // a warm start solves the previous solve's discrete problems (on the finest grid
+                // alone, the finest grid's: the last of the previous solve's levels)
+                use_points((*warm_start.points)[warm_nested ? std::size_t(l) : warm_start.points->size() - 1], phi0);
                 return false;
             }
             double gap = predicted_gap;
@@ -643,6 +722,21 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         };
         const Vector* start = start_of(l);
         if (start && l > 0 && !have_guess) start = nullptr;  // a coarser grid failed: cold from here
+        // the last grid's solution, while a grid may still be inserted before this one
+        Vector coarse;
+        const double coarse_s = s, coarse_gap = predicted_gap;
+        std::optional<Grid<D>> mid;
+        if (have_guess && !start && !warm_start.phi && inserted < kMaxInsertedGrids)
+            mid = between_grids(grids[std::size_t(l - 1)], g);
+        // back to the last grid's solution, with a grid inserted before this one
+        auto insert_mid = [&] {
+            pending = std::move(mid);
+            ++inserted;
+            phi = std::move(coarse);
+            s = coarse_s;
+            predicted_gap = coarse_gap;
+            --l;
+        };
         if (have_guess || start) {
             if (start && l == 0) {
                 phi = *start;
@@ -655,9 +749,16 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 // the cubic interpolant folds cells where the coarser map's compression changes
                 // within a few cells; the convex one does not along the axes, and what of the
                 // cubic's accuracy the folding cells allow is kept on top of it
-                const Vector coarse = std::move(phi);
+                coarse = std::move(phi);
                 phi = interpolate_cubic(grids[std::size_t(l - 1)], coarse, g);
-                solver.make_admissible(phi, [&] { return interpolate_convex(grids[std::size_t(l - 1)], coarse, g); });
+                const bool kept = solver.make_admissible(
+                    phi, [&] { return interpolate_convex(grids[std::size_t(l - 1)], coarse, g); });
+                if (!kept && mid) {
+                    // both interpolants fold cells of this grid: it is too far from the last one
+                    // for this density (the start would keep only part of the coarser map)
+                    insert_mid();
+                    continue;
+                }
             }
             const bool trial = auto_points && choose_points(phi, true);
             // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
@@ -668,7 +769,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const Vector phi_start = phi;
             const double s_start = s;
             const double rel = finest ? 0.0 : kNestedFraction * shrink;
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial);
+            // (with a grid to insert before this one, Newton that crawls from here stops at once)
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, mid.has_value());
             rep.newton_iterations += o.iterations;
             if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < opt.max_iterations) {
                 // node values left Newton's fast regime: the means, as if chosen up front
@@ -676,8 +778,26 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 phi = phi_start;
                 s = s_start;
                 o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
-                                  hist, rel);
+                                  hist, rel, false, mid.has_value());
                 rep.newton_iterations += o.iterations;
+            }
+            if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
+                // Newton does not get from the last grid's solution to this grid's: a grid between
+                // them first, and this one from its solution (instead of the other sampling or
+                // continuation here)
+                if (finest) {
+                    carried = rep.newton_iterations;
+                } else {
+                    rep.krylov_iterations = solver.krylov_iterations();
+                    rep.density_points = solver.points();
+                    rep.residual = o.residual;
+                    rep.skipped = true;
+                    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+                    res.krylov_iterations += rep.krylov_iterations;
+                    res.levels.push_back(rep);
+                }
+                insert_mid();
+                continue;
             }
             // (a stall at the rounding level is retried too: the other sampling's level differs;
             // with a coarser path to follow, the path is cheaper than the other sampling)
@@ -746,10 +866,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 auto co = solver.newton(cphi, cs, tn, ctol, std::min(left, opt.continuation_newton), nullptr);
                 rep.newton_iterations += co.iterations;
                 if (co.status == SolveStatus::MaxIterations &&
-                    ((tn == 1.0 && co.residual < kOnTheWay) || co.contracting)) {
-                    // the last step is converging, only not yet to its target: let it finish (at
-                    // full strength near the solution with what is left of the budget, else with
-                    // one more step's allowance)
+                    ((tn == 1.0 && co.residual < kOnTheWay) || co.contracting || co.full)) {
+                    // the last step is converging, only not yet to its target, or its last step was
+                    // a full one (past the damped phase, where it was crawling at the admissible
+                    // step's edge): let it finish (at full strength near the solution with what is
+                    // left of the budget, else with one more step's allowance)
                     int more = opt.max_iterations - rep.newton_iterations;
                     if (!(tn == 1.0 && co.residual < kOnTheWay)) more = std::min(more, opt.continuation_newton);
                     if (more > 0) {

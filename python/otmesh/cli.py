@@ -374,7 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--max-iterations", type=int, default=200, help="Newton steps per grid, continuation included (default 200)"
     )
-    s.add_argument("--coarsest", type=int, default=32, help="cells per axis of the coarsest nested grid (default 32)")
+    s.add_argument("--coarsest", type=int, default=16, help="cells per axis of the coarsest nested grid (default 16)")
     o = mp.add_argument_group("output")
     o.add_argument(
         "--out",

@@ -232,7 +232,7 @@ def solve(
     callback: Callable[[int, float], None] | None = None,
     progress: Callable[[int, int, int, float], None] | None = None,
     nested: bool = True,
-    coarsest: int = 32,
+    coarsest: int = 16,
     nested_ratio: float | None = None,
     coarse_rtol: float = 1e-4,
     continuation: bool = True,
@@ -276,7 +276,9 @@ def solve(
     nested : bool
         Solve on coarser grids first (recommended).
     coarsest : int
-        Nested iteration does not coarsen an axis below this many cells.
+        Nested iteration does not coarsen an axis below this many cells (16). Where Newton on a
+        grid cannot start from the coarser grid's solution (a feature the coarser grid does not
+        resolve), a grid between the two is solved first (``report.levels`` lists it).
     nested_ratio : float, optional
         Cells of a grid over cells of the next coarser one in nested iteration. By default
         2^(2/d), so that each coarser grid has a quarter of the nodes: 2 in 2-D (every other

@@ -31,7 +31,7 @@ struct NewtonOptions {
     int max_iterations = 200;           ///< Newton steps allowed on each grid, continuation included.
     double rtol = 1e-10;                ///< target for max |F| on the finest grid.
     bool nested = true;                 ///< nested iteration from coarser grids.
-    int coarsest_cells = 32;            ///< nested iteration never coarsens an axis below this.
+    int coarsest_cells = 16;            ///< nested iteration never coarsens an axis below this.
     double nested_ratio = 0.0;          ///< cells of a grid / cells of the next coarser one; 0: 2^(2/D),
                                         ///< so each coarser grid has a quarter of the nodes (2 in 2-D;
                                         ///< in 3-D 1.59 starts the finest grid 2 Newton steps closer

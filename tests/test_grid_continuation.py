@@ -1,0 +1,47 @@
+"""Continuation in the grid: where Newton on a grid of nested iteration cannot start from the
+coarser grid's solution, a grid between the two is solved first (issue 10: better continuation
+paths, in the grid)."""
+
+import otmesh
+
+# A ring of width 3e-4 and height 62 on a 0.154 x 0.242 box with 81 x 91 nodes (reliability
+# campaign, bench/fuzz.py --seed 0 --max-n 129, case 122): about a third of a cell wide on the
+# 41 x 46 grid below it. Both interpolants of that grid's solution fold cells of the 81 x 91 grid,
+# so its start kept a third of the coarse map; Newton crawled at 2-4% of its step for 12 steps,
+# then continuation in the strength from the identity took 44 more (56 on the finest grid).
+RING = dict(
+    rho=otmesh.densities.ring(61.9246, 3291.22, 0.0250725, centre=(2.03762, 1.89966)),
+    n=(81, 91),
+    domain=((1.9331583394325258, 2.0870276688456313), (1.8468183083093432, 2.0892105379762818)),
+)
+
+
+def test_a_grid_is_inserted_where_the_jump_is_too_far_for_the_density():
+    m = otmesh.solve(**RING, coarsest=32)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    nodes = [tuple(level.nodes) for level in m.levels]
+    # 40 x 45 cells -> 80 x 90: the inserted grid has the geometric mean, 57 x 64 cells
+    assert nodes == [(41, 46), (58, 65), (81, 91)]
+    assert all(level.converged for level in m.levels)
+    # 7 Newton steps on the finest grid from the inserted grid's solution (measured), no continuation
+    assert m.levels[-1].continuation_steps == 0 and m.iterations <= 12
+
+
+def test_inserted_grids_do_not_change_the_solution():
+    # the mesh is the finest grid's discrete solution whatever path reached it: without nested
+    # iteration (continuation from the identity on the finest grid alone, 71 steps) and with the
+    # sampling of rho that auto sampling chose on the finest grid, it is the same
+    inserted = otmesh.solve(**RING, coarsest=32)
+    points = inserted.levels[-1].density_points
+    direct = otmesh.solve(**RING, nested=False, density_points=points)
+    assert direct.converged
+    # both residuals <= 1e-10: the meshes agree to rounding (measured 3.4e-14, box 0.24 wide)
+    assert max(abs(a - b).max() for a, b in zip(inserted.nodes, direct.nodes)) < 1e-11
+
+
+def test_the_finest_grids_newton_steps_before_an_insertion_stay_counted():
+    # max_iterations caps each grid's Newton steps, the finest grid's attempts before and after a
+    # grid is inserted below it together (the history has one entry per step plus the start)
+    m = otmesh.solve(**RING, coarsest=32, max_iterations=3, check=False)
+    assert m.levels[-1].newton_iterations <= 3
+    assert m.iterations == m.levels[-1].newton_iterations
