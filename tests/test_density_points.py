@@ -71,10 +71,10 @@ def test_auto_sampling_averages_where_the_grid_does_not_resolve_rho():
     # the paper's ring (width ~1/100) on the nested grids of n = 257: the means over the start
     # mesh's dual cells differ from the node values by more than 5% on the 17-node grid (a cold
     # start from the identity), averaged. The finer grids start from the coarser grid's adapted
-    # mesh: node values first, kept while every Newton step is a full one that halves max |F|
-    # (on the 33-node grid not: the means take over; on the 65- to 257-node grids all of them)
+    # mesh: node values first, kept while every Newton step is a full one that halves max |F| or
+    # ||F||_2 (here all of them)
     m = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2)
-    assert [level.density_points for level in m.report.levels] == [3, 3, 1, 1, 1]
+    assert [level.density_points for level in m.report.levels] == [3, 1, 1, 1, 1]
     assert m.converged and m.iterations <= 5
     # an explicit choice is kept on every grid
     m1 = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2, density_points=1)

@@ -116,9 +116,9 @@ constexpr int kAutoDensityPoints = 3;
 constexpr double kResolvedGap = 0.05;
 /// On a grid started from a coarser grid's adapted mesh that may not resolve rho (the coarser
 /// grid's gap, times (h / h_coarse)^2, above kResolvedGap), auto sampling first tries node values
-/// for as long as Newton is in its fast regime (every step a full one that halves max |F|), and
-/// switches to the means, with their full allowance from the same start, at the first step that
-/// is not. An adapted start mostly converges so (measured on the 3-D ring (10, 200, 0.25) at
+/// for as long as Newton is in its fast regime (every step a full one that halves max |F| or
+/// ||F||_2), and switches to the means, with their full allowance from the same start, at the
+/// first step that is not. An adapted start mostly converges so (measured on the 3-D ring (10, 200, 0.25) at
 /// 129^3, start 6% apart: node values 3.3 s, 27-point means 10.5 s, the same 4 Newton steps),
 /// and the means are kept for the starts that need them (issue 10's bump: node values stall
 /// within 12 steps, the means converge in 23).
@@ -231,7 +231,7 @@ public:
         SolveStatus status = SolveStatus::MaxIterations;
         int iterations = 0;
         double residual = 0.0;
-        bool contracting = false;  ///< the last step was a full Newton step that halved max |F|.
+        bool contracting = false;  ///< the last step was a full Newton step that halved max |F| or ||F||_2.
         bool full = false;         ///< the last step was a full Newton step (past the damped phase).
     };
 
@@ -377,7 +377,7 @@ public:
                 last_s_ = s;
                 return out;
             }
-            out.contracting = alpha == 1.0 && fnew < 0.5 * fmax;
+            out.contracting = alpha == 1.0 && (fnew < 0.5 * fmax || norm2(st_.F) < 0.5 * f2);
             out.full = alpha == 1.0;
             if (((fast_only && !out.contracting) || (stop_crawling && amax < 1.0 && alpha < kCrawlingStep)) &&
                 fnew > tol) {
