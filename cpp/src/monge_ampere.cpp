@@ -161,8 +161,9 @@ constexpr double kCrawlingStep = 0.25;
 constexpr double kStalledStep = 1.0 / 32.0;
 constexpr int kStalledSteps = 3;
 
-/// Grids nested iteration may insert into one solve (continuation in the grid, see between_grids).
-constexpr int kMaxInsertedGrids = 8;
+/// Grids nested iteration may insert between two of its own grids (continuation in the grid, see
+/// between_grids).
+constexpr int kMaxInsertedGrids = 4;
 /// between_grids splits an axis only if the finer grid has this many times the coarser one's
 /// cells: twice from a grid of nested iteration (refinement 2, then sqrt 2), not down to
 /// neighbours a cell apart, where a failed start is not the distance between the grids.
@@ -630,10 +631,12 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // the next grid's Newton cannot start from the last one's solution (see between_grids);
     // Newton steps the finest grid spent before a grid was inserted below it stay counted
     std::optional<Grid<D>> pending;
-    int inserted = 0, carried = 0;
+    std::vector<bool> is_inserted(grids.size(), false);
+    int inserted = 0, carried = 0;  // (inserted: since the last grid of nested iteration itself)
     for (int l = 0; l < nl; ++l) {
         if (pending) {
             grids.insert(grids.begin() + l, *pending);
+            is_inserted.insert(is_inserted.begin() + l, true);
             pending.reset();
             nl = int(grids.size());
         }
@@ -978,6 +981,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         }
         res.levels.push_back(rep);
         have_guess = true;
+        if (!is_inserted[std::size_t(l)]) inserted = 0;
         if (finest) {
             res.status = o.status;
             res.iterations = rep.newton_iterations;
