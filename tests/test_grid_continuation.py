@@ -45,3 +45,25 @@ def test_the_finest_grids_newton_steps_before_an_insertion_stay_counted():
     m = otmesh.solve(**RING, coarsest=32, max_iterations=3, check=False)
     assert m.levels[-1].newton_iterations <= 3
     assert m.iterations == m.levels[-1].newton_iterations
+
+
+# A front of height 42 and width 1/450 on a 3.22 x 0.175 box with 129 x 125 nodes (campaign case
+# 546): grids are inserted in every gap of nested iteration, and some of them need continuation in
+# the strength. One that spent its whole budget of 200 steps failing was followed by 199 steps of
+# continuation from the identity on the finest grid (and, with the 6-digit density here, by a
+# ConvergenceError); an inserted grid now gets 3/4 of the budget.
+FRONT = dict(
+    rho=otmesh.densities.front(41.8393, 449.587, normal=(-0.0879585227508655, 0.9961241379845613), offset=1.02719),
+    n=(129, 125),
+    domain=((-1.0572093979766684, 2.166367796510512), (1.038803636396548, 1.2135106411803118)),
+)
+
+
+def test_an_inserted_grid_gets_part_of_the_budget():
+    m = otmesh.solve(**FRONT)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    originals = {(17, 17), (33, 32), (65, 63), (129, 125)}
+    inserted = [level for level in m.levels if tuple(level.nodes) not in originals]
+    assert inserted and all(level.newton_iterations <= 150 for level in inserted)
+    # 9 Newton steps on the finest grid from the 65 x 63 grid's solution (measured)
+    assert m.levels[-1].continuation_steps == 0 and m.iterations <= 12

@@ -161,6 +161,12 @@ constexpr double kCrawlingStep = 0.25;
 constexpr double kStalledStep = 1.0 / 32.0;
 constexpr int kStalledSteps = 3;
 
+/// The share of max_iterations an inserted grid's continuation may use (measured on the
+/// reliability campaign: the same 956 of 1000 converge with 0.75 as with 1, the cases needing 30
+/// or more finest-grid steps 15 -> 14, the most 199 -> 174, the ten slowest 4-19 s -> 2.6-16 s:
+/// inserted grids that need most of a grid's budget mostly fail, and so does what follows them).
+constexpr double kInsertedShare = 0.75;
+
 /// Grids nested iteration may insert between two of its own grids (continuation in the grid, see
 /// between_grids).
 constexpr int kMaxInsertedGrids = 4;
@@ -826,6 +832,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
             // strength is kept: it is returned if continuation does not reach t = 1.
+            // (an inserted grid is a step towards the next one: it gets kInsertedShare of the
+            // budget, the rest of the time is the next grid's)
+            const int budget = is_inserted[std::size_t(l)]
+                                   ? std::max(1, int(kInsertedShare * double(opt.max_iterations)))
+                                   : opt.max_iterations;
             Vector cphi = filled(g.size(), 0.0), save, prev;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
             const int plain_points = solver.points();
@@ -836,7 +847,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             std::size_t next = 0;  // the coarser path's point to step to
             typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
-                const int left = opt.max_iterations - rep.newton_iterations;
+                const int left = budget - rep.newton_iterations;
                 if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
                 if (on_path && next >= path.size()) on_path = false;
                 const double tn = on_path ? path[next].t : std::min(1.0, t + dt);
@@ -874,7 +885,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     // a full one (past the damped phase, where it was crawling at the admissible
                     // step's edge): let it finish (at full strength near the solution with what is
                     // left of the budget, else with one more step's allowance)
-                    int more = opt.max_iterations - rep.newton_iterations;
+                    int more = budget - rep.newton_iterations;
                     if (!(tn == 1.0 && co.residual < kOnTheWay)) more = std::min(more, opt.continuation_newton);
                     if (more > 0) {
                         co = solver.newton(cphi, cs, tn, ctol, more, nullptr);
