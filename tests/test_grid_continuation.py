@@ -64,6 +64,7 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     originals = {(17, 17), (33, 32), (65, 63), (129, 125)}
     inserted = [level for level in m.levels if tuple(level.nodes) not in originals]
+    # 3/4 of max_iterations = 200 each
     assert inserted and all(level.newton_iterations <= 150 for level in inserted)
     # 9 Newton steps on the finest grid from the 65 x 63 grid's solution (measured)
     assert m.levels[-1].continuation_steps == 0 and m.iterations <= 12

@@ -161,7 +161,7 @@ constexpr double kCrawlingStep = 0.25;
 constexpr double kStalledStep = 1.0 / 32.0;
 constexpr int kStalledSteps = 3;
 
-/// The share of max_iterations an inserted grid's continuation may use (measured on the
+/// The share of max_iterations an inserted grid may use (measured on the
 /// reliability campaign: the same 956 of 1000 converge with 0.75 as with 1, the cases needing 30
 /// or more finest-grid steps 15 -> 14, the most 199 -> 174, the ten slowest 4-19 s -> 2.6-16 s:
 /// inserted grids that need most of a grid's budget mostly fail, and so does what follows them).
@@ -354,17 +354,8 @@ public:
             // in a row are a stall (the residual is not smooth enough there for Newton's model),
             // not a slow start
             stalled = accepted && no_decrease && alpha < kStalledStep ? stalled + 1 : 0;
-            if (!accepted || stalled >= kStalledSteps) {
+            if (!accepted) {
                 out.status = fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed;
-                if (accepted) {
-                    // (the stalled step is kept: it decreased ||F||)
-                    const double mean = blocked_sum(n, [&](std::size_t k) { return w_[k] * trial_phi[k]; }) / volume_;
-                    parallel_set(n, phi.data(), [&](std::size_t k) { return trial_phi[k] - mean; });
-                    s += alpha * dsigma;
-                    std::swap(st_, trial_);
-                    out.residual = max_abs(st_.F);
-                    if (history) history->push_back(out.residual);
-                }
                 last_s_ = s;
                 return out;
             }
@@ -376,24 +367,23 @@ public:
             // near the solution each step must at least halve max |F|; twice failing to is
             // rounding error, not a hard problem
             const double fnew = max_abs(st_.F);
-            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution && fmax > 0.5 * fprev &&
-                fnew > tol) {
+            // the call ends after this (accepted) step, for the reason given
+            auto stop = [&](SolveStatus why) {
                 out.residual = fnew;
                 if (history) history->push_back(fnew);
-                out.status = SolveStatus::Stagnated;
+                out.status = why;
                 last_s_ = s;
                 return out;
-            }
+            };
+            if (fmax < kNearSolution && fnew > 0.5 * fmax && fprev < kNearSolution && fmax > 0.5 * fprev && fnew > tol)
+                return stop(SolveStatus::Stagnated);
+            if (stalled >= kStalledSteps && fnew > tol)
+                return stop(fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed);
             out.contracting = alpha == 1.0 && (fnew < 0.5 * fmax || norm2(st_.F) < 0.5 * f2);
             out.full = alpha == 1.0;
             if (((fast_only && !out.contracting) || (stop_crawling && amax < 1.0 && alpha < kCrawlingStep)) &&
-                fnew > tol) {
-                out.residual = fnew;
-                if (history) history->push_back(fnew);
-                out.status = SolveStatus::MaxIterations;
-                last_s_ = s;
-                return out;
-            }
+                fnew > tol)
+                return stop(SolveStatus::MaxIterations);
             fprev = fmax;
         }
     }
@@ -660,6 +650,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         LevelReport rep;
         for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
         if (finest) rep.newton_iterations = carried;
+        // Newton steps this grid may take: an inserted grid is a step towards the next one, and
+        // gets kInsertedShare of them (the rest of the time is the next grid's)
+        const int budget = is_inserted[std::size_t(l)] ? std::max(1, int(kInsertedShare * double(opt.max_iterations)))
+                                                       : opt.max_iterations;
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
         std::vector<PathPoint> this_path;
@@ -828,15 +822,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
         }
         if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-            opt.max_continuation_steps > 0 && rep.newton_iterations < opt.max_iterations) {
+            opt.max_continuation_steps > 0 && rep.newton_iterations < budget) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
             // strength is kept: it is returned if continuation does not reach t = 1.
-            // (an inserted grid is a step towards the next one: it gets kInsertedShare of the
-            // budget, the rest of the time is the next grid's)
-            const int budget = is_inserted[std::size_t(l)]
-                                   ? std::max(1, int(kInsertedShare * double(opt.max_iterations)))
-                                   : opt.max_iterations;
             Vector cphi = filled(g.size(), 0.0), save, prev;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
             const int plain_points = solver.points();
@@ -939,7 +928,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 o.status = SolveStatus::ContinuationFailed;
             }
         }
-        if (o.status == SolveStatus::Stagnated && o.residual > tol && rep.newton_iterations < opt.max_iterations) {
+        if (o.status == SolveStatus::Stagnated && o.residual > tol && rep.newton_iterations < budget) {
             // a stall at the rounding level: that level is eps |psi| / h^2 for the unknown psi of
             // phi = base + psi, so a fresh split at the current iterate (base + psi, psi = 0) lowers
             // it; a few more steps from there
@@ -948,7 +937,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             base = std::move(nb);
             solver.set_base(base);
             phi = filled(g.size(), 0.0);
-            const int more = std::min(opt.max_iterations - rep.newton_iterations, kPolishSteps);
+            const int more = std::min(budget - rep.newton_iterations, kPolishSteps);
             auto po = solver.newton(phi, s, 1.0, tol, more, hist);
             rep.newton_iterations += po.iterations;
             o = po;
