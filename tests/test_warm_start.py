@@ -74,3 +74,24 @@ def test_options_are_checked_once_and_named():
     solver.solve(ring(0.0))
     solver.reset()
     assert not solver.solve(ring(0.0)).report.warm_started
+
+
+def test_predictor_in_a_time_loop():
+    # A ring moving at constant speed (1/200 of the box per call): from the third call on, the
+    # start on the finest grid is phi extrapolated in time from the last solves (error O(dt^2),
+    # then O(dt^3), against O(dt) for the previous mesh), and it starts closer than nested
+    # iteration on the change did (measured at n = 65: max |F| 0.029-0.046 against 0.19)
+    solver = otmesh.MongeAmpereSolver(n=65, domain=BOX)
+    runs = [solver.solve(ring(k / 200)) for k in range(5)]
+    assert [m.report.predicted for m in runs] == [False, False, True, True, True]
+    for m in runs[2:]:
+        assert m.history[0] < 0.5 * runs[1].history[0]
+    cold = otmesh.solve(ring(4 / 200), n=65, domain=BOX)
+    assert max(np.abs(a - b).max() for a, b in zip(runs[-1].nodes, cold.nodes)) < 1e-10  # as above
+    # a jump: the extrapolated phi starts far (over twice the last start's max |F|), so it is not used
+    jump = solver.solve(otmesh.densities.ring(20, 100, 0.1, centre=(0.3, 0.3)))
+    assert jump.converged and not jump.report.predicted
+    # reset forgets the sequence: no predictor until two solves have been made again
+    solver.reset()
+    assert not solver.solve(ring(0.0)).report.predicted
+    assert not solver.solve(ring(1 / 200)).report.predicted

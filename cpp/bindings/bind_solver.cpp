@@ -42,7 +42,8 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
         .def_readonly("min_corner_jacobian", &R::min_corner_jacobian)
         .def_readonly("min_det", &R::min_det)
         .def_readonly("rounding_level", &R::rounding_level)
-        .def_readonly("warm_started", &R::warm_started, "the mesh came from Newton started at phi0")
+        .def_readonly("warm_started", &R::warm_started, "the mesh came from Newton started at phi0 or the predictor")
+        .def_readonly("predicted", &R::predicted, "the mesh came from Newton started at the predictor")
         .def_property_readonly(
             "coarse_phi",
             [](const R& r) {
@@ -58,7 +59,8 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
         "solve_monge_ampere",
         [](const Grid<D>& g, std::shared_ptr<Density> rho, const NewtonOptions& opt, py::object callback,
            std::optional<CArray> phi0, std::optional<std::vector<CArray>> coarse_phi0,
-           std::optional<std::vector<double>> coarse_residual0, std::optional<std::vector<int>> points0) {
+           std::optional<std::vector<double>> coarse_residual0, std::optional<std::vector<int>> points0,
+           std::optional<CArray> predictor, double predictor_limit) {
             NewtonCallback cb = [callback](int level, int nlevels, int it, double res) {
                 py::gil_scoped_acquire gil;
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -79,21 +81,26 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
                         if (c.ndim() != 1) throw std::invalid_argument("coarse_phi0: each entry must be 1-D");
                         coarse.emplace_back(c.data(), c.data() + c.size());
                     }
+                otmesh::Vector guess;
+                if (predictor) guess = otmesh_bind::unknowns_of(Layout<D>(g), *predictor, "predictor");
                 py::gil_scoped_release release;
                 return solve_monge_ampere<D>(g, *rho, start, opt_polled, cb, coarse_phi0 ? &coarse : nullptr,
                                              coarse_residual0 ? &*coarse_residual0 : nullptr,
-                                             points0 ? &*points0 : nullptr);
+                                             points0 ? &*points0 : nullptr, predictor ? &guess : nullptr,
+                                             predictor_limit);
             }
+            if (predictor) throw std::invalid_argument("predictor needs phi0 (what to start from if it is not used)");
             py::gil_scoped_release release;
             return solve_monge_ampere<D>(g, *rho, opt_polled, cb);
         },
         py::arg("grid"), py::arg("density"), py::arg("options"), py::arg("callback") = py::none(),
         py::arg("phi0") = py::none(), py::arg("coarse_phi0") = py::none(), py::arg("coarse_residual0") = py::none(),
-        py::arg("points0") = py::none(),
+        py::arg("points0") = py::none(), py::arg("predictor") = py::none(), py::arg("predictor_limit") = 0.0,
         "Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), "
         "warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and "
         "coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, "
-        "each grid samples rho as before; "
+        "each grid samples rho as before; with predictor (the grid's shape) and predictor_limit, first Newton on the "
+        "finest grid alone from the predictor if its mesh is untangled and its max |F| is at most predictor_limit; "
         "falling back to the cold solve if Newton from the starts does not converge).");
     m.def("nested_grids", &nested_grids<D>, py::arg("grid"), py::arg("options"),
           "The grids of nested iteration, coarsest first.");

@@ -495,6 +495,14 @@ public:
         return blocked_sum(g_.size(), [&](std::size_t k) { return w[k] * std::log(r[k] * d[k]); }) / volume_;
     }
 
+    /// max |F| at full strength of the current state (after refresh) with this s; the state is
+    /// kept for the first Newton step. Inf if the state's mesh is not admissible.
+    double start_residual(double s) {
+        if (!current_ || !st_.admissible) return INFINITY;
+        disc_.residual(1.0, s, st_);
+        return max_abs(st_.F);
+    }
+
     /// Initial s for phi = 0: log of the weighted mean of rho at the grid nodes.
     double initial_s(const Vector& phi) {
         // without the gradient: a density that fails is reported at the grid's own points
@@ -586,7 +594,21 @@ struct WarmStart {
     const std::vector<Vector>* coarse = nullptr;
     const std::vector<double>* coarse_residual = nullptr;  ///< what each coarse grid ended at
     const std::vector<int>* points = nullptr;              ///< how each grid sampled rho (auto sampling keeps it)
+    /// a start on the finest grid alone that is only a guess (a predictor): the solve stops before
+    /// any Newton step (status MaxIterations, no iterations) if its mesh folds or its max |F|
+    /// exceeds this (INFINITY: phi is a start like any other, made admissible if it folds)
+    double abandon_above = INFINITY;
 };
+
+/// What solve_on_box returns for a predictor it does not start from (see WarmStart::abandon_above).
+template <int D>
+MongeAmpereResult<D> abandoned(MongeAmpereResult<D>& res, double residual) {
+    res.status = SolveStatus::MaxIterations;
+    res.iterations = 0;
+    res.residual = residual;
+    res.message = "predictor not used";
+    return std::move(res);
+}
 
 template <int D>
 MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
@@ -741,7 +763,14 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             --l;
         };
         if (have_guess || start) {
-            if (start && l == 0) {
+            const bool guess = start && std::isfinite(warm_start.abandon_above);
+            if (guess) {
+                // (sampled as the previous solve's finest grid, which choose_points keeps; the
+                // state is tested below, not made admissible: a folding guess is abandoned)
+                phi = *start;
+                if (warm_start.points && !warm_start.points->empty()) solver.set_points(warm_start.points->back());
+                solver.refresh(phi);
+            } else if (start && l == 0) {
                 phi = *start;
                 solver.make_admissible(phi);
             } else if (start) {
@@ -766,6 +795,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const bool trial = auto_points && choose_points(phi, true);
             // s fitted to the start (a coarser grid's theta_h differs by its truncation error)
             if (start) s = solver.best_s();
+            if (guess) {
+                const double r0 = solver.start_residual(s);
+                if (!(r0 <= warm_start.abandon_above)) return abandoned(res, r0);
+            }
             base = phi;
             solver.set_base(base);
             phi = filled(g.size(), 0.0);
@@ -1051,6 +1084,7 @@ MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const
     }
     w.coarse_residual = warm.coarse_residual;  // F is scale invariant
     w.points = warm.points;
+    w.abandon_above = warm.abandon_above;
     MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb, w);
     res.grid = grid;
     for (double& v : res.phi) v *= s2;
@@ -1071,10 +1105,18 @@ template <int D>
 MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const Vector& phi0,
                                         const NewtonOptions& opt, const NewtonCallback& cb,
                                         const std::vector<Vector>* coarse_phi0,
-                                        const std::vector<double>* coarse_residual0, const std::vector<int>* points0) {
+                                        const std::vector<double>* coarse_residual0, const std::vector<int>* points0,
+                                        const Vector* predictor, double predictor_limit) {
     if (phi0.size() != grid.size()) throw std::invalid_argument("phi0: size does not match the grid's unknowns");
     for (double v : phi0)
         if (!std::isfinite(v)) throw std::invalid_argument("phi0 has non-finite values");
+    if (predictor) {
+        if (predictor->size() != grid.size())
+            throw std::invalid_argument("predictor: size does not match the grid's unknowns");
+        for (double v : *predictor)
+            if (!std::isfinite(v)) throw std::invalid_argument("predictor has non-finite values");
+        if (!(predictor_limit >= 0.0)) throw std::invalid_argument("predictor_limit must be >= 0");
+    }
     // the warm attempt: plain Newton from the starts, as many steps per grid as one
     // continuation step gets; no continuation (which restarts from the identity anyway)
     NewtonOptions warm = opt;
@@ -1088,6 +1130,20 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
         for (int p : *points0)
             if (p < 1 || p > 16) throw std::invalid_argument("points0: density points per axis must be in [1, 16]");
     w.points = points0;
+    if (predictor) {
+        // the predictor on the finest grid alone, if it is as good a start as the caller expects
+        WarmStart p;
+        p.phi = predictor;
+        p.points = points0;
+        p.abandon_above = predictor_limit;
+        MongeAmpereResult<D> res = solve_scaled(grid, rho, warm, cb, p);
+        if (res.status == SolveStatus::Converged || res.status == SolveStatus::Stagnated) {
+            res.warm_started = true;
+            res.predicted = true;
+            res.message += " (warm start from the predictor)";
+            return res;
+        }
+    }
     MongeAmpereResult<D> res = solve_scaled(grid, rho, warm, cb, w);
     if (res.status == SolveStatus::Converged || res.status == SolveStatus::Stagnated) {
         res.warm_started = true;
@@ -1103,14 +1159,14 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
     return cold;
 }
 
-#define OTMESH_SOLVER(D)                                                                                      \
-    template struct MongeAmpereResult<D>;                                                                     \
-    template MongeAmpereResult<D> solve_monge_ampere<D>(                                                      \
-        const Grid<D>&, const Density&, const Vector&, const NewtonOptions&, const NewtonCallback&,           \
-        const std::vector<Vector>*, const std::vector<double>*, const std::vector<int>*);                     \
-    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&, \
-                                                        const NewtonCallback&);                               \
-    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                      \
+#define OTMESH_SOLVER(D)                                                                                         \
+    template struct MongeAmpereResult<D>;                                                                        \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(                                                         \
+        const Grid<D>&, const Density&, const Vector&, const NewtonOptions&, const NewtonCallback&,              \
+        const std::vector<Vector>*, const std::vector<double>*, const std::vector<int>*, const Vector*, double); \
+    template MongeAmpereResult<D> solve_monge_ampere<D>(const Grid<D>&, const Density&, const NewtonOptions&,    \
+                                                        const NewtonCallback&);                                  \
+    template std::vector<Grid<D>> nested_grids<D>(const Grid<D>&, const NewtonOptions&);                         \
     template std::size_t solver_memory_estimate<D>(const Grid<D>&, const NewtonOptions&);
 OTMESH_SOLVER(2)
 OTMESH_SOLVER(3)

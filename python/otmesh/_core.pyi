@@ -375,7 +375,12 @@ class MongeAmpereResult2:
     @property
     def warm_started(self) -> bool:
         """
-        the mesh came from Newton started at phi0
+        the mesh came from Newton started at phi0 or the predictor
+        """
+    @property
+    def predicted(self) -> bool:
+        """
+        the mesh came from Newton started at the predictor
         """
     @property
     def coarse_phi(self) -> list[numpy.typing.NDArray[numpy.float64]]:
@@ -440,7 +445,12 @@ class MongeAmpereResult3:
     @property
     def warm_started(self) -> bool:
         """
-        the mesh came from Newton started at phi0
+        the mesh came from Newton started at phi0 or the predictor
+        """
+    @property
+    def predicted(self) -> bool:
+        """
+        the mesh came from Newton started at the predictor
         """
     @property
     def coarse_phi(self) -> list[numpy.typing.NDArray[numpy.float64]]:
@@ -784,9 +794,11 @@ def solve_monge_ampere(
     coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
     coarse_residual0: collections.abc.Sequence[float] | None = None,
     points0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None,
+    predictor: numpy.typing.NDArray[numpy.float64] | None = None,
+    predictor_limit: typing.SupportsFloat | typing.SupportsIndex = 0.0,
 ) -> MongeAmpereResult2:
     """
-    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; falling back to the cold solve if Newton from the starts does not converge).
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; with predictor (the grid's shape) and predictor_limit, first Newton on the finest grid alone from the predictor if its mesh is untangled and its max |F| is at most predictor_limit; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload
@@ -799,9 +811,11 @@ def solve_monge_ampere(
     coarse_phi0: collections.abc.Sequence[numpy.typing.NDArray[numpy.float64]] | None = None,
     coarse_residual0: collections.abc.Sequence[float] | None = None,
     points0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] | None = None,
+    predictor: numpy.typing.NDArray[numpy.float64] | None = None,
+    predictor_limit: typing.SupportsFloat | typing.SupportsIndex = 0.0,
 ) -> MongeAmpereResult3:
     """
-    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; falling back to the cold solve if Newton from the starts does not converge).
+    Solve the Monge-Ampere mesh equation on the grid; with phi0 (on all nodes, the grid's shape), warm-started from it (with coarse_phi0 and coarse_residual0, a previous result's coarse_phi and coarse_residual: nested iteration on the change; with points0, the previous levels' density_points, each grid samples rho as before; with predictor (the grid's shape) and predictor_limit, first Newton on the finest grid alone from the predictor if its mesh is untangled and its max |F| is at most predictor_limit; falling back to the cold solve if Newton from the starts does not converge).
     """
 
 @typing.overload

@@ -383,6 +383,9 @@ class SolveReport:
         The mesh came from Newton started at a given phi (:class:`otmesh.MongeAmpereSolver`);
         False for a cold solve, also when a warm start was tried and the cold solve replaced it
         (the message says so).
+    predicted : bool
+        The warm start began on the finest grid alone from phi extrapolated in time from the
+        previous solves' meshes (:class:`otmesh.MongeAmpereSolver`).
     density_points : int
         How the finest grid sampled rho: 1 at the nodes (the paper's discretisation), m >= 2 as
         its mean over each node's dual cell at m^d points (see :func:`otmesh.solve`).
@@ -412,6 +415,7 @@ class SolveReport:
     rounding_level: float
     min_det: float
     warm_started: bool = False
+    predicted: bool = False
     density_points: int = 1
     rho_h: np.ndarray | None = None
 

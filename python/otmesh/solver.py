@@ -370,9 +370,12 @@ def _hooks(callback, progress):
     return hook
 
 
-def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=None, keep=None) -> MeshResult:
+def _run(
+    grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=None, keep=None, predictor=None, limit=0.0
+) -> MeshResult:
     """One solve on a built grid with checked options (cold, or warm from phi0 and the coarse
-    grids' phi); ``keep`` (a list) receives the coarse grids' phi for the next warm start."""
+    grids' phi, first from ``predictor`` on the finest grid alone if its max |F| is at most
+    ``limit``); ``keep`` (a list) receives the coarse grids' phi for the next warm start."""
     dim = len(box)
     compiled = density.core_for(dim)
     hooked = _hooks(callback, progress)
@@ -381,7 +384,7 @@ def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=N
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
     else:
         phis, residuals, points = coarse if coarse else (None, None, None)
-        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points)
+        raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points, predictor, limit)
     seconds = time.perf_counter() - t0
     if keep is not None:
         keep[:] = [raw.coarse_phi, list(raw.coarse_residual), [level.density_points for level in raw.levels]]
@@ -400,6 +403,7 @@ def _run(grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=N
         rounding_level=float(raw.rounding_level),
         min_det=float(raw.min_det),
         warm_started=bool(raw.warm_started),
+        predicted=bool(raw.predicted),
         density_points=int(raw.levels[-1].density_points) if raw.levels else 1,
         rho_h=raw.rho_h,
     )
@@ -435,8 +439,13 @@ class MongeAmpereSolver:
     the coarser grid just made, interpolated, and solved as far as its previous solve went. An
     unchanged density costs no Newton step; a density that moved costs a few per grid, the
     finest grid starting from the interpolation error of the change (measured: max |F| 1.5e-3,
-    2 steps, for a ring (10, 100) moved by 1/5000 of the box at n = 257; 2.7e-2, 3 steps, moved
-    by 1/200, where a cold solve's finest grid takes 3 to 4). When Newton from the previous solve
+    2 steps, for a ring (10, 100) moved by 1/5000 of the box at n = 257; 3.9e-2, 3 steps, moved
+    by 1/200, where a cold solve's finest grid takes 3 to 4). From the third call on, Newton
+    first runs on the finest grid alone from a predictor, phi extrapolated in time through the
+    last three solves (quadratic, exact where phi is quadratic in time; linear through two), if
+    that starts at most twice as far as the last call did
+    (``report.predicted``; measured: 3e-4, 1 step, at 1/5000; 3.7e-2, 3 steps, at 1/200, without
+    the coarse grids' work). When Newton from the previous solve
     does not converge within one continuation step's allowance (12 steps per grid) the cold
     solve runs instead and the report says so. The arrays of one solve are kept by otmesh's
     memory cache and reused by the next (:func:`otmesh.release_memory` returns them); the
@@ -506,7 +515,9 @@ class MongeAmpereSolver:
             raise TypeError(f"warm must be True or False, got {warm!r}")
         self.warm = warm
         self.last: MeshResult | None = None
-        self._coarse: list = []  # the previous solve's phi on the coarser grids
+        self._coarse: list = []  # phi on the coarser grids of the last solve that had them, ...
+        self._base: np.ndarray | None = None  # ... and that solve's phi on this grid
+        self._previous: list = []  # phi of the last solves (up to 3, oldest first): the predictor
 
     @property
     def shape(self) -> tuple:
@@ -585,23 +596,61 @@ class MongeAmpereSolver:
                 raise ValueError(f"phi0 must have the grid's shape {self.shape}, got {start.shape}")
             if not np.isfinite(start).all():
                 raise ValueError(f"phi0 has {int(np.count_nonzero(~np.isfinite(start)))} non-finite values")
-        coarse = None
+        coarse = predictor = None
+        limit = 0.0
         if phi0 is None and self.warm and self.last is not None:
-            start = self.last.phi
+            # nested iteration on the change from the last solve that ran it (its coarse grids'
+            # phi and its phi here belong together), after the predictor if there is one
             coarse = self._coarse or None
+            start = self._base if coarse else self.last.phi
+            predictor = self._predict()
+            # the predictor is used if it starts at most twice as far as the last solve did
+            limit = max(2.0 * float(self.last.report.history[0]), self._opt.rtol)
         keep: list = []
         try:
             result = _run(
-                self._grid, self.domain, self.bc, density, self._opt, start, check, callback, progress, coarse, keep
+                self._grid,
+                self.domain,
+                self.bc,
+                density,
+                self._opt,
+                start,
+                check,
+                callback,
+                progress,
+                coarse,
+                keep,
+                predictor,
+                limit,
             )
         except ConvergenceError as e:
+            self._previous = []  # not a solution: the sequence starts again
             if e.result is not None and e.result.invalid_cells == 0:
                 self.last = e.result  # a valid mesh is still the best start for the next call
-                self._coarse = keep
+                self._remember(e.result, keep)
             raise
         self.last = result
-        self._coarse = keep
+        self._remember(result, keep)
+        self._previous = [*self._previous[-2:], result.phi]
         return result
+
+    def _remember(self, result: MeshResult, keep: list) -> None:
+        """Keep the coarse grids' phi of a solve that ran nested iteration (a solve from the
+        predictor, on the finest grid alone, leaves the last ones)."""
+        if keep and len(keep[0]) > 0:
+            self._coarse, self._base = keep, result.phi
+        elif not result.report.predicted:
+            self._coarse, self._base = [], None
+
+    def _predict(self) -> np.ndarray | None:
+        """phi extrapolated in time from the last solves: the polynomial through the last three
+        (or two) phi at equal steps, evaluated one step on (None with fewer than two)."""
+        p = self._previous
+        if len(p) >= 3:
+            return np.ascontiguousarray(3.0 * p[-1] - 3.0 * p[-2] + p[-3])
+        if len(p) == 2:
+            return np.ascontiguousarray(2.0 * p[-1] - p[-2])
+        return None
 
     def reset(self) -> None:
         """Forget the previous mesh: the next solve is cold.
@@ -616,7 +665,7 @@ class MongeAmpereSolver:
         True
         """
         self.last = None
-        self._coarse = []
+        self._coarse, self._base, self._previous = [], None, []
 
     def __repr__(self) -> str:
         nodes = " x ".join(str(v) for v in self.shape)

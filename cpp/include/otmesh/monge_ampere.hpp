@@ -110,6 +110,7 @@ struct MongeAmpereResult {
     double min_det = 0.0;                 ///< min det(I + H phi) over nodes.
     double rounding_level = 0.0;          ///< estimate of the smallest max |F| double precision resolves.
     bool warm_started = false;            ///< the mesh came from Newton started at a given phi0.
+    bool predicted = false;               ///< ... started at the given predictor (finest grid alone).
     std::vector<Vector> coarse_phi;       ///< phi on each coarser grid of nested iteration (coarsest
                                           ///< first; for warm-starting the next solve), when all converged.
     std::vector<double> coarse_residual;  ///< the max |F| each of those grids ended at.
@@ -132,16 +133,20 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
 /// interpolated, each coarse grid solved to the residual of its previous solve
 /// (`coarse_residual0`, the previous coarse_residual); without them Newton runs on the finest
 /// grid alone. `points0` (the previous levels' density_points) keeps auto sampling's choice
-/// per grid, so that an unchanged density is the same discrete problem. If that does not converge
+/// per grid, so that an unchanged density is the same discrete problem. With `predictor` (say
+/// phi extrapolated in time from the previous solves) Newton first runs on the finest grid alone
+/// from it, if its mesh is untangled and its max |F| (s fitted) is at most `predictor_limit`;
+/// otherwise, or if that does not converge, from phi0 as above. If that does not converge
 /// within `continuation_newton` steps per grid the cold solve runs instead, and its message
-/// says so; `warm_started` tells which mesh came back.
+/// says so; `warm_started` and `predicted` tell which mesh came back.
 template <int D>
 MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho, const Vector& phi0,
                                         const NewtonOptions& options = NewtonOptions(),
                                         const NewtonCallback& callback = NewtonCallback(),
                                         const std::vector<Vector>* coarse_phi0 = nullptr,
                                         const std::vector<double>* coarse_residual0 = nullptr,
-                                        const std::vector<int>* points0 = nullptr);
+                                        const std::vector<int>* points0 = nullptr, const Vector* predictor = nullptr,
+                                        double predictor_limit = 0.0);
 
 /// The grids of nested iteration for `grid`, coarsest first (the last is `grid`).
 template <int D>
