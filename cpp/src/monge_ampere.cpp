@@ -594,13 +594,14 @@ struct WarmStart {
     const std::vector<Vector>* coarse = nullptr;
     const std::vector<double>* coarse_residual = nullptr;  ///< what each coarse grid ended at
     const std::vector<int>* points = nullptr;              ///< how each grid sampled rho (auto sampling keeps it)
-    /// a start on the finest grid alone that is only a guess (a predictor): the solve stops before
-    /// any Newton step (status MaxIterations, no iterations) if its mesh folds or its max |F|
-    /// exceeds this (INFINITY: phi is a start like any other, made admissible if it folds)
-    double abandon_above = INFINITY;
+    /// phi (on the finest grid alone) is only a guess (a predictor): the solve stops before any
+    /// Newton step (status MaxIterations, no iterations) if its mesh folds or its max |F| exceeds
+    /// guess_limit (otherwise phi is a start like any other, made admissible if it folds)
+    bool guess = false;
+    double guess_limit = INFINITY;
 };
 
-/// What solve_on_box returns for a predictor it does not start from (see WarmStart::abandon_above).
+/// What solve_on_box returns for a predictor it does not start from (see WarmStart::guess).
 template <int D>
 MongeAmpereResult<D> abandoned(MongeAmpereResult<D>& res, double residual) {
     res.status = SolveStatus::MaxIterations;
@@ -763,7 +764,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             --l;
         };
         if (have_guess || start) {
-            const bool guess = start && std::isfinite(warm_start.abandon_above);
+            const bool guess = start && warm_start.guess;
             if (guess) {
                 // (sampled as the previous solve's finest grid, which choose_points keeps; the
                 // state is tested below, not made admissible: a folding guess is abandoned)
@@ -797,7 +798,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (start) s = solver.best_s();
             if (guess) {
                 const double r0 = solver.start_residual(s);
-                if (!(r0 <= warm_start.abandon_above)) return abandoned(res, r0);
+                if (!(r0 <= warm_start.guess_limit)) return abandoned(res, r0);
             }
             base = phi;
             solver.set_base(base);
@@ -1084,7 +1085,8 @@ MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const
     }
     w.coarse_residual = warm.coarse_residual;  // F is scale invariant
     w.points = warm.points;
-    w.abandon_above = warm.abandon_above;
+    w.guess = warm.guess;
+    w.guess_limit = warm.guess_limit;
     MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb, w);
     res.grid = grid;
     for (double& v : res.phi) v *= s2;
@@ -1135,7 +1137,8 @@ MongeAmpereResult<D> solve_monge_ampere(const Grid<D>& grid, const Density& rho,
         WarmStart p;
         p.phi = predictor;
         p.points = points0;
-        p.abandon_above = predictor_limit;
+        p.guess = true;
+        p.guess_limit = predictor_limit;
         MongeAmpereResult<D> res = solve_scaled(grid, rho, warm, cb, p);
         if (res.status == SolveStatus::Converged || res.status == SolveStatus::Stagnated) {
             res.warm_started = true;

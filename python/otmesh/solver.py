@@ -605,7 +605,8 @@ class MongeAmpereSolver:
             start = self._base if coarse else self.last.phi
             predictor = self._predict()
             # the predictor is used if it starts at most twice as far as the last solve did
-            limit = max(2.0 * float(self.last.report.history[0]), self._opt.rtol)
+            start_residual = float(self.last.report.history[0])
+            limit = max(2.0 * start_residual, self._opt.rtol) if np.isfinite(start_residual) else np.inf
         keep: list = []
         try:
             result = _run(
