@@ -95,3 +95,34 @@ def test_predictor_in_a_time_loop():
     solver.reset()
     assert not solver.solve(ring(0.0)).report.predicted
     assert not solver.solve(ring(1 / 200)).report.predicted
+
+
+TILTED = (float(np.cos(0.3)), float(np.sin(0.3)))
+
+
+def front(k, alpha=50.0, beta=40.0, normal=TILTED):
+    return otmesh.densities.front(alpha, beta, normal=normal, offset=0.2 + 0.015 * k)
+
+
+def test_warm_start_where_the_coarse_grids_do_not_resolve_the_density():
+    # A front about 1/40 of the box wide moving 0.015 a call at n = 65: the 17- and 33-node grids
+    # do not resolve it, their change is not the finer grids' (starting the 33 grid from its
+    # previous phi plus the 17 grid's change: max |F| 3.2, 12 steps without converging), so each
+    # grid takes the better of that start and its previous phi alone. Before, 5 of these 7 warm
+    # calls failed and were replaced by the cold solve
+    solver = otmesh.MongeAmpereSolver(n=65, domain=((0.0, 1.0), (0.0, 1.0)))
+    runs = [solver.solve(front(k)) for k in range(8)]
+    assert all(m.report.warm_started and m.converged for m in runs[1:])
+
+
+def test_warm_nested_iteration_after_inserted_grids():
+    # The cold solve of a sharper front inserts grids between those of nested iteration; the
+    # next call still runs nested iteration on the change over nested iteration's own grids (it
+    # ran on the finest grid alone before: the inserted grids' solutions did not line up)
+    box = ((0.0, 1.0), (0.0, 1.0))
+    solver = otmesh.MongeAmpereSolver(n=65, domain=box)
+    first = solver.solve(front(0, 20.0, 200.0, (1.0, 0.0)))
+    assert len(first.report.levels) > 3  # grids were inserted
+    second = solver.solve(front(1, 20.0, 200.0, (1.0, 0.0)))
+    assert second.report.warm_started
+    assert [lv.nodes[0] for lv in second.report.levels] == [17, 33, 65]

@@ -53,7 +53,9 @@ void bind_solver_dim(py::module_& m, const char* result_name) {
             },
             "phi on the unknowns of each coarser grid of nested iteration (coarsest first), for coarse_phi0")
         .def_readonly("coarse_residual", &R::coarse_residual,
-                      "the max |F| each coarser grid ended at, for coarse_residual0");
+                      "the max |F| each coarser grid ended at, for coarse_residual0")
+        .def_readonly("coarse_points", &R::coarse_points,
+                      "how each coarser grid sampled rho, for points0 (with the finest grid's last)");
 
     m.def(
         "solve_monge_ampere",

@@ -651,6 +651,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // Newton steps the finest grid spent before a grid was inserted below it stay counted
     std::optional<Grid<D>> pending;
     std::vector<bool> is_inserted(grids.size(), false);
+    // the solution on each coarser grid of nested iteration itself, for the next warm start
+    // (kept only if every one converged; own_residual < 0: not yet)
+    std::vector<Vector> own_phi(grids.size() - 1);
+    std::vector<double> own_residual(grids.size() - 1, -1.0);
+    std::vector<int> own_points(grids.size() - 1, 1);
     int inserted = 0, carried = 0;  // (inserted: since the last grid of nested iteration itself)
     for (int l = 0; l < nl; ++l) {
         if (pending) {
@@ -775,9 +780,21 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 phi = *start;
                 solver.make_admissible(phi);
             } else if (start) {
+                // the grid's previous phi plus the coarser grid's change, or the previous phi alone
+                // if that starts closer (where the coarser grid does not resolve the density, its
+                // change is not this grid's: a front 3 cells wide at 129^2 moved by 1/70 of the box
+                // started the 33 and 65 grids at max |F| 3.2 and 3.7 with the change, 12 steps each)
+                if (warm_start.points && std::size_t(l) < warm_start.points->size())
+                    solver.set_points((*warm_start.points)[std::size_t(l)]);  // (as choose_points will)
+                solver.refresh(*start);
+                const double alone = solver.start_residual(solver.best_s());
                 phi = interpolate_cubic(grids[std::size_t(l - 1)], change, g);
                 parallel_set(phi.size(), phi.data(), [&](std::size_t k) { return phi[k] + (*start)[k]; });
-                solver.make_admissible(phi);
+                solver.refresh(phi);
+                if (!(solver.start_residual(solver.best_s()) <= alone)) {
+                    phi = *start;  // (its mesh is valid: a solve's, whatever the density)
+                    solver.refresh(phi);
+                }
             } else {
                 // the cubic interpolant folds cells where the coarser map's compression changes
                 // within a few cells; the convex one does not along the axes, and what of the
@@ -998,9 +1015,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 parallel_set(c.size(), c.data(), [&](std::size_t k) { return phi[k] - (*st)[k]; });
                 return c;
             }();
-        if (!finest && rep.converged) {
-            res.coarse_phi.push_back(phi);
-            res.coarse_residual.push_back(o.residual);
+        if (!finest && rep.converged && !is_inserted[std::size_t(l)]) {
+            // (by the grid's place among nested iteration's own grids: a grid retried after an
+            // inserted one keeps its last solve)
+            const auto k = std::size_t(std::count(is_inserted.begin(), is_inserted.begin() + l, false));
+            own_phi[k] = phi;
+            own_residual[k] = o.residual;
+            own_points[k] = rep.density_points;
         }
         // (a grid that converged without continuation leaves no path: the next one's plain
         // Newton from its solution is then the usual start)
@@ -1031,6 +1052,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (res.history.empty() || res.history.back() != res.residual) res.history.push_back(res.residual);
             res.rounding_level = rounding;
         }
+    }
+    if (std::all_of(own_residual.begin(), own_residual.end(), [](double r) { return r >= 0.0; })) {
+        res.coarse_phi = std::move(own_phi);
+        res.coarse_residual = std::move(own_residual);
+        res.coarse_points = std::move(own_points);
     }
     res.phi = std::move(phi);
     res.log_theta_h = s;

@@ -392,6 +392,11 @@ class MongeAmpereResult2:
         """
         the max |F| each coarser grid ended at, for coarse_residual0
         """
+    @property
+    def coarse_points(self) -> list[int]:
+        """
+        how each coarser grid sampled rho, for points0 (with the finest grid's last)
+        """
 
 class MongeAmpereResult3:
     """
@@ -461,6 +466,11 @@ class MongeAmpereResult3:
     def coarse_residual(self) -> list[float]:
         """
         the max |F| each coarser grid ended at, for coarse_residual0
+        """
+    @property
+    def coarse_points(self) -> list[int]:
+        """
+        how each coarser grid sampled rho, for points0 (with the finest grid's last)
         """
 
 class Profile:

@@ -387,7 +387,8 @@ def _run(
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points, predictor, limit)
     seconds = time.perf_counter() - t0
     if keep is not None:
-        keep[:] = [raw.coarse_phi, list(raw.coarse_residual), [level.density_points for level in raw.levels]]
+        points = [*raw.coarse_points, int(raw.levels[-1].density_points)] if raw.levels else []
+        keep[:] = [raw.coarse_phi, list(raw.coarse_residual), points]
     phi = raw.phi
     nodes, _ = _core.map_geometry(grid, phi, False)
     report = SolveReport(
@@ -436,7 +437,9 @@ class MongeAmpereSolver:
     The grid, the options (checked once, naming any bad one) and the memory estimate are set up
     at construction; each :meth:`solve` starts from the previous solve (a warm start): nested
     iteration runs on the change, each grid starting from its own previous phi plus the change
-    the coarser grid just made, interpolated, and solved as far as its previous solve went. An
+    the coarser grid just made, interpolated (or from its previous phi alone where that starts
+    closer: a coarse grid that does not resolve the density makes a change that is not the
+    finer grid's), and solved as far as its previous solve went. An
     unchanged density costs no Newton step; a density that moved costs a few per grid, the
     finest grid starting from the interpolation error of the change (measured: max |F| 1.5e-3,
     2 steps, for a ring (10, 100) moved by 1/5000 of the box at n = 257; 3.9e-2, 3 steps, moved

@@ -114,6 +114,7 @@ struct MongeAmpereResult {
     std::vector<Vector> coarse_phi;       ///< phi on each coarser grid of nested iteration (coarsest
                                           ///< first; for warm-starting the next solve), when all converged.
     std::vector<double> coarse_residual;  ///< the max |F| each of those grids ended at.
+    std::vector<int> coarse_points;       ///< how each of them sampled rho (density_points).
     bool converged() const { return status == SolveStatus::Converged; }
 };
 
