@@ -126,3 +126,20 @@ def test_warm_nested_iteration_after_inserted_grids():
     second = solver.solve(front(1, 20.0, 200.0, (1.0, 0.0)))
     assert second.report.warm_started
     assert [lv.nodes[0] for lv in second.report.levels] == [17, 33, 65]
+
+
+def test_warm_calls_solve_the_cold_solves_equations():
+    # 60 calls of the moving front at n = 129: a warm call on the finest grid alone samples rho
+    # as the last solve did there (node values or dual-cell means; auto sampling otherwise
+    # chooses on that grid alone, where nested iteration chose from the coarser grids), so it
+    # solves the cold solve's discrete equations and gives its mesh (to the 1e-10 of the first
+    # test). Before, calls 53-59 averaged where the cold solve took node values: 2e-3 apart
+    box = ((-0.5, 0.5), (-0.5, 0.5))
+    solver = otmesh.MongeAmpereSolver(n=129, domain=box)
+    for k in range(60):
+        rho = otmesh.densities.front(50, 40, normal=TILTED, offset=-0.3 + 0.015 * k)
+        warm = solver.solve(rho)
+        if k >= 50:
+            cold = otmesh.solve(rho, n=129, domain=box)
+            assert warm.report.density_points == cold.report.density_points
+            assert max(np.abs(a - b).max() for a, b in zip(warm.nodes, cold.nodes)) < 1e-10

@@ -371,11 +371,25 @@ def _hooks(callback, progress):
 
 
 def _run(
-    grid, box, bcs, density, opt, phi0, check, callback, progress, coarse=None, keep=None, predictor=None, limit=0.0
+    grid,
+    box,
+    bcs,
+    density,
+    opt,
+    phi0,
+    check,
+    callback,
+    progress,
+    coarse=None,
+    keep=None,
+    predictor=None,
+    limit=0.0,
+    points=None,
 ) -> MeshResult:
     """One solve on a built grid with checked options (cold, or warm from phi0 and the coarse
     grids' phi, first from ``predictor`` on the finest grid alone if its max |F| is at most
-    ``limit``); ``keep`` (a list) receives the coarse grids' phi for the next warm start."""
+    ``limit``; without coarse grids, ``points`` is how the finest grid samples rho); ``keep`` (a
+    list) receives the coarse grids' phi for the next warm start."""
     dim = len(box)
     compiled = density.core_for(dim)
     hooked = _hooks(callback, progress)
@@ -383,7 +397,7 @@ def _run(
     if phi0 is None:
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked)
     else:
-        phis, residuals, points = coarse if coarse else (None, None, None)
+        phis, residuals, points = coarse if coarse else (None, None, points)
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points, predictor, limit)
     seconds = time.perf_counter() - t0
     if keep is not None:
@@ -599,13 +613,19 @@ class MongeAmpereSolver:
                 raise ValueError(f"phi0 must have the grid's shape {self.shape}, got {start.shape}")
             if not np.isfinite(start).all():
                 raise ValueError(f"phi0 has {int(np.count_nonzero(~np.isfinite(start)))} non-finite values")
-        coarse = predictor = None
+        coarse = predictor = points = None
         limit = 0.0
         if phi0 is None and self.warm and self.last is not None:
-            # nested iteration on the change from the last solve that ran it (its coarse grids'
-            # phi and its phi here belong together), after the predictor if there is one
-            coarse = self._coarse or None
+            # nested iteration on the change from the last solve if it ran nested iteration (a
+            # solve from the predictor, on the finest grid alone, leaves coarse grids of an older
+            # density, whose change would be several calls' worth: measured on a moving front,
+            # their warm solve failed and the cold solve replaced it; then Newton on this grid
+            # alone from the last phi), after the predictor if there is one
+            coarse = self._coarse if self._coarse and self._base is self.last.phi else None
             start = self._base if coarse else self.last.phi
+            # (on this grid alone, rho is sampled as the last solve sampled it here: a solve from
+            # the same mesh then solves the same discrete equations as the last one)
+            points = None if coarse else [int(self.last.report.density_points)]
             predictor = self._predict()
             # the predictor is used if it starts at most twice as far as the last solve did
             start_residual = float(self.last.report.history[0])
@@ -626,6 +646,7 @@ class MongeAmpereSolver:
                 keep,
                 predictor,
                 limit,
+                points,
             )
         except ConvergenceError as e:
             self._previous = []  # not a solution: the sequence starts again
