@@ -72,9 +72,11 @@ def test_auto_sampling_averages_where_the_grid_does_not_resolve_rho():
     # mesh's dual cells differ from the node values by more than 5% on the 17-node grid (a cold
     # start from the identity), averaged. The finer grids start from the coarser grid's adapted
     # mesh: node values first, kept while every Newton step is a full one that halves max |F| or
-    # ||F||_2 (here all of them)
+    # ||F||_2 (here all of them). On the 17-node grid the 3- and 5-point means differ by more
+    # than 5% as well (the ring is a fifth of a cell wide there), the 5- and 7-point ones less:
+    # 5 points per axis
     m = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2)
-    assert [level.density_points for level in m.report.levels] == [3, 1, 1, 1, 1]
+    assert [level.density_points for level in m.report.levels] == [5, 1, 1, 1, 1]
     assert m.converged and m.iterations <= 5
     # an explicit choice is kept on every grid
     m1 = otmesh.solve(D.ring(10, 200, 0.25), n=257, domain=((-0.5, 0.5),) * 2, density_points=1)
@@ -151,3 +153,23 @@ def test_rho_h_is_the_dual_cell_mean_and_the_residual_is_the_meshs(case):
     # the report's residual is that of rho_h det J = theta_h on the returned mesh
     F = np.log(means) + np.log(np.linalg.det(m.jacobian)) - np.log(m.theta_h)
     assert abs(np.max(np.abs(F)) - m.residual) < 1e-12 + m.report.rounding_level
+
+
+def test_the_mean_takes_the_points_it_needs():
+    # Reliability campaign case 428: a ring a twentieth of a cell wide across x (alpha2 = 6888,
+    # a = 0.0217: width ~0.0034 against cells 0.071 x 0.0047) on a 1.78 x 0.205 box, 26 x 45
+    # nodes. The 3-point mean aliases it (sub-cells 7 times wider than the ring) and its discrete
+    # problem is not reached: continuation_failed. Auto sampling raises the points per axis
+    # until the mean is within 5% of the next one's on the grid's start mesh: 15 and 13 here
+    # (measured), and the solve converges in 9 finest-grid Newton steps
+    rho = D.ring(156.878, 6888.45, 0.0216723, centre=(1.85454, -0.965874))
+    kw = dict(n=(26, 45), domain=((1.342081638170363, 3.1201600112082106), (-1.0698248266958839, -0.86531057771418)))
+    with pytest.raises(otmesh.ConvergenceError, match="continuation_failed"):
+        otmesh.solve(rho, density_points=3, **kw)
+    m = otmesh.solve(rho, **kw)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert all(level.density_points > 3 for level in m.report.levels)
+    assert m.iterations < 30
+    # rho_h is the mean at the points the finest grid took
+    p = m.report.density_points
+    assert np.max(np.abs(m.report.rho_h / _dual_cell_means(m, p) - 1)) < 1e-12

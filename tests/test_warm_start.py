@@ -116,16 +116,19 @@ def test_warm_start_where_the_coarse_grids_do_not_resolve_the_density():
 
 
 def test_warm_nested_iteration_after_inserted_grids():
-    # The cold solve of a sharper front inserts grids between those of nested iteration; the
-    # next call still runs nested iteration on the change over nested iteration's own grids (it
-    # ran on the finest grid alone before: the inserted grids' solutions did not line up)
-    box = ((0.0, 1.0), (0.0, 1.0))
-    solver = otmesh.MongeAmpereSolver(n=65, domain=box)
-    first = solver.solve(front(0, 20.0, 200.0, (1.0, 0.0)))
-    assert len(first.report.levels) > 3  # grids were inserted
-    second = solver.solve(front(1, 20.0, 200.0, (1.0, 0.0)))
-    assert second.report.warm_started
-    assert [lv.nodes[0] for lv in second.report.levels] == [17, 33, 65]
+    # The cold solve of test_grid_continuation's narrow ring inserts a grid between those of
+    # nested iteration (41 x 46 and 81 x 91 with coarsest=32); the next call still runs nested
+    # iteration on the change over nested iteration's own grids (it ran on the finest grid alone
+    # before: the inserted grid's solution did not line up)
+    from test_grid_continuation import RING
+
+    solver = otmesh.MongeAmpereSolver(n=RING["n"], domain=RING["domain"], coarsest=32)
+    first = solver.solve(RING["rho"])
+    assert [tuple(lv.nodes) for lv in first.report.levels] == [(41, 46), (58, 65), (81, 91)]
+    moved = otmesh.densities.ring(61.9246, 3291.22, 0.0250725, centre=(2.03862, 1.89966))
+    second = solver.solve(moved)
+    assert second.report.warm_started and second.converged
+    assert [tuple(lv.nodes) for lv in second.report.levels] == [(41, 46), (81, 91)]
 
 
 def test_warm_calls_solve_the_cold_solves_equations():

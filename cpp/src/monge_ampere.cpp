@@ -110,6 +110,16 @@ constexpr double kNearSolution = 1e-6;
 /// Points per axis of the dual-cell mean that auto sampling switches to (the error of the
 /// midpoint rule in the mean is 1/9 of the one-point rule's).
 constexpr int kAutoDensityPoints = 3;
+/// A grid that averages takes 3, 5, ... points per axis: the first whose mean differs from the
+/// next one's by at most kResolvedGap on the start's mesh (the midpoint rule aliases a feature
+/// narrower than its sub-cells, h / points, and the discrete problem of an aliased mean may have
+/// no solution continuation reaches). Measured on the reliability campaign (1000 cases, n <= 129):
+/// converged 956 with 3 points always, 973 with at most 7, 974 with 9, 980 with 15. At most 15
+/// (density_points' limit is 16), and at most kMaxDensitySamples samples per evaluation over
+/// the grid (coarse grids, where a cold start meets the feature on uniform cells, take many; a
+/// 257^2 grid 7 per axis; a 3-D grid of 33^3 nodes 3).
+constexpr int kMaxAutoDensityPoints = 15;
+constexpr double kMaxDensitySamples = 4194304.0;  // 2^22
 /// Auto sampling averages rho on a grid whose start mesh has its dual-cell means and node values
 /// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
 /// within a cell, the point values no longer stand for it).
@@ -451,11 +461,11 @@ public:
     int points() const { return disc_.points(); }
 
     /// How far rho's means over the dual cells of phi's mesh (at points^D points) are from its
-    /// values at the nodes: max |log(mean / value)| (inf if phi's mesh is not admissible).
-    /// Evaluates into the trial state only.
-    double resolution_gap(const Vector& phi, int points) {
+    /// values at the nodes (from its means at from^D points): max |log(mean / value)| (inf if
+    /// phi's mesh is not admissible). Evaluates into the trial state only.
+    double resolution_gap(const Vector& phi, int points, int from = 1) {
         const int keep = disc_.points();
-        disc_.set_points(1);
+        disc_.set_points(from);
         disc_.evaluate(phi.data(), false, trial_);
         double gap = INFINITY;
         if (trial_.admissible) {
@@ -689,7 +699,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         Vector base;  // phi = base + (Newton's unknown)
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
-        const int plain_max = std::min(opt.max_iterations, 2 * opt.continuation_newton);
+        const int plain_max = std::min(budget, 2 * opt.continuation_newton);
         // auto sampling: plain Newton from the grid's start with the sampling choose_points picked
         // (node values get one continuation step's allowance, means twice that); if it fails, the
         // other sampling from the same start (one allowance); if that fails too, continuation with
@@ -701,17 +711,33 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         auto first_max = [&] {
             const int m =
                 auto_points && solver.points() == 1 ? std::min(plain_max, opt.continuation_newton) : plain_max;
-            return std::min(m, opt.max_iterations - rep.newton_iterations);
+            return std::min(m, budget - rep.newton_iterations);
+        };
+        // auto sampling's means on this grid: the points per axis, tested once, on the first
+        // mesh they are needed at (0: not yet)
+        int means_points = 0;
+        auto means = [&](const Vector& at) {
+            if (means_points == 0) {
+                means_points = kAutoDensityPoints;
+                auto affordable = [&](int p) {
+                    return p <= kMaxAutoDensityPoints &&
+                           double(g.size()) * std::pow(double(p), D) <= kMaxDensitySamples;
+                };
+                while (affordable(means_points + 2) &&
+                       !(solver.resolution_gap(at, means_points + 2, means_points) <= kResolvedGap))
+                    means_points += 2;
+            }
+            return means_points;
         };
         auto resample = [&](Vector& phi0, double& s0, const Vector& start_phi, double start_s, bool cold) {
-            if (!auto_points || resampled || rep.newton_iterations >= opt.max_iterations) return false;
+            if (!auto_points || resampled || rep.newton_iterations >= budget) return false;
             resampled = true;
-            solver.set_points(solver.points() == 1 ? kAutoDensityPoints : 1);
+            solver.set_points(solver.points() == 1 ? means(start_phi) : 1);
             phi0 = start_phi;
             s0 = cold ? solver.initial_s(phi0) : start_s;
             return true;
         };
-        auto second_max = [&] { return std::min(opt.continuation_newton, opt.max_iterations - rep.newton_iterations); };
+        auto second_max = [&] { return std::min(opt.continuation_newton, budget - rep.newton_iterations); };
         // auto sampling: rho's means over the dual cells of the start's mesh are compared with its
         // node values; a grid where they differ by more than kResolvedGap averages. The gap falls
         // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
@@ -747,7 +773,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 return !(gap <= kResolvedGap);
             }
             if (!(gap < kResolvedGap)) gap = solver.resolution_gap(phi0, kAutoDensityPoints);
-            use_points(gap > kResolvedGap ? kAutoDensityPoints : 1, phi0);
+            use_points(gap > kResolvedGap ? means(phi0) : 1, phi0);
             predicted_gap = gap * shrink;
             return false;
         };
@@ -826,13 +852,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // (with a grid to insert before this one, Newton that crawls from here stops at once)
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, mid.has_value());
             rep.newton_iterations += o.iterations;
-            if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < opt.max_iterations) {
+            if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < budget) {
                 // node values left Newton's fast regime: the means, as if chosen up front
-                solver.set_points(kAutoDensityPoints);
+                solver.set_points(means(phi_start));
                 phi = phi_start;
                 s = s_start;
-                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, opt.max_iterations - rep.newton_iterations),
-                                  hist, rel, false, mid.has_value());
+                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, budget - rep.newton_iterations), hist, rel,
+                                  false, mid.has_value());
                 rep.newton_iterations += o.iterations;
             }
             if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
@@ -880,7 +906,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             Vector cphi = filled(g.size(), 0.0), save, prev;
             double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
             const int plain_points = solver.points();
-            if (auto_points) solver.set_points(kAutoDensityPoints);
+            if (auto_points) solver.set_points(means(cphi));
             solver.set_base({});
             int steps = 0;
             bool reached = false, predict = true, on_path = follow;

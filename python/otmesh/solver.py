@@ -303,11 +303,13 @@ def solve(
         the computational cell [-h/2, h/2]^d under the node's affine map, at its m^d sub-cell
         midpoints), so that a feature narrower than the cells still reaches the nodes whose cells
         it crosses; it differs from the node value by O(h^2) where rho is resolved, and the
-        scheme stays second order. None (default, auto): the mean at 3^d points on a grid
-        started from the identity whose mesh does not resolve rho (mean and node value more
-        than 5% apart somewhere); on a grid started from a coarser grid's mesh, node values for
-        as long as Newton converges fast with them (and where the coarser grid predicts them
-        resolved), else the mean; the other sampling if Newton with the first fails;
+        scheme stays second order. None (default, auto): the mean on a grid started from the
+        identity whose mesh does not resolve rho (mean and node value more than 5% apart
+        somewhere); on a grid started from a coarser grid's mesh, node values for as long as
+        Newton converges fast with them (and where the coarser grid predicts them resolved),
+        else the mean; the other sampling if Newton with the first fails. The mean takes 3, 5,
+        ... up to 15 points per axis, the first whose mean is within 5% of the next one's on
+        the grid's start mesh (at most 2^22 samples over the grid);
         ``report.levels[i].density_points`` says which each grid used. Fix it for a
         convergence study, so that every n solves the same scheme.
 

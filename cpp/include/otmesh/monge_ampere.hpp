@@ -46,12 +46,14 @@ struct NewtonOptions {
                                         ///< predicted to start from, when that is larger.
     int density_points = 0;             ///< rho at the nodes (1) or its mean over each node's dual cell
                                         ///< at density_points^D points (>= 2; MADiscretization);
-                                        ///< 0 (auto): the mean at 3^D points on a grid started from
-                                        ///< the identity whose mesh does not resolve rho (means and
-                                        ///< node values more than 5% apart somewhere); on a grid
-                                        ///< started from a coarser one, node values while Newton
-                                        ///< converges fast with them, else the mean; the other
-                                        ///< sampling if plain Newton with the first fails.
+                                        ///< 0 (auto): the mean on a grid started from the identity
+                                        ///< whose mesh does not resolve rho (means and node values
+                                        ///< more than 5% apart somewhere); on a grid started from a
+                                        ///< coarser one, node values while Newton converges fast
+                                        ///< with them, else the mean; the other sampling if plain
+                                        ///< Newton with the first fails. The mean takes 3, 5, ...
+                                        ///< (up to 15) points per axis, the first within 5% of the
+                                        ///< next on the start's mesh, at most 2^22 samples a grid.
     int max_continuation_steps = 200;   ///< continuation steps in t before giving up.
     int continuation_newton = 12;       ///< Newton steps allowed per continuation step.
     double armijo = 1e-4;               ///< sufficient-decrease constant of the line search.
