@@ -55,6 +55,14 @@ def test_3d_warm_start():
     solver.solve(otmesh.densities.ring(5, 50, 0.25))
     m = solver.solve(otmesh.densities.ring(5, 50, 0.25, centre=(0.005, 0.0, 0.0)))
     assert m.report.warm_started and m.converged and m.iterations <= 4
+    # the predictor through the same code path: from the third call on it starts the finest grid
+    # closer than the nested warm start did (measured 8.4e-3 and 1.3e-3 against 0.12: linear,
+    # then quadratic extrapolation of a ring moving at constant speed)
+    runs = [solver.solve(otmesh.densities.ring(5, 50, 0.25, centre=(0.005 * k, 0.0, 0.0))) for k in (2, 3)]
+    assert all(r.report.predicted and r.converged for r in runs)
+    assert all(r.history[0] < 0.5 * m.history[0] for r in runs)
+    cold = otmesh.solve(otmesh.densities.ring(5, 50, 0.25, centre=(0.015, 0.0, 0.0)), n=17, domain=box)
+    assert max(np.abs(a - b).max() for a, b in zip(runs[-1].nodes, cold.nodes)) < 1e-10  # both to rtol
 
 
 def test_options_are_checked_once_and_named():

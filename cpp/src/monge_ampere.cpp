@@ -461,11 +461,11 @@ public:
     int points() const { return disc_.points(); }
 
     /// How far rho's means over the dual cells of phi's mesh (at points^D points) are from its
-    /// values at the nodes (from its means at from^D points): max |log(mean / value)| (inf if
-    /// phi's mesh is not admissible). Evaluates into the trial state only.
-    double resolution_gap(const Vector& phi, int points, int from = 1) {
+    /// values at the nodes: max |log(mean / value)| (inf if phi's mesh is not admissible).
+    /// Evaluates into the trial state only.
+    double resolution_gap(const Vector& phi, int points) {
         const int keep = disc_.points();
-        disc_.set_points(from);
+        disc_.set_points(1);
         disc_.evaluate(phi.data(), false, trial_);
         double gap = INFINITY;
         if (trial_.admissible) {
@@ -480,6 +480,30 @@ public:
         }
         disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
         return gap;
+    }
+
+    /// The points per axis of rho's means over the dual cells of phi's mesh: from `first` up by
+    /// 2, the first whose means are within `gap` (max |log ratio|) of the next one's, at most
+    /// `most`. Each mean is evaluated once; into the trial state only.
+    int converged_points(const Vector& phi, int first, int most, double gap) {
+        const int keep = disc_.points();
+        int p = first;
+        Vector previous;
+        disc_.set_points(p);
+        disc_.evaluate(phi.data(), false, trial_);
+        while (trial_.admissible && p + 2 <= most) {
+            previous = trial_.rho;
+            disc_.set_points(p + 2);
+            disc_.evaluate(phi.data(), false, trial_);
+            if (!trial_.admissible) break;
+            double d = 0.0;
+            for (std::size_t k = 0; k < previous.size(); ++k)
+                d = std::max(d, std::abs(std::log(trial_.rho[k] / previous[k])));
+            if (d <= gap) break;
+            p += 2;
+        }
+        disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
+        return p;
     }
 
     /// Evaluate the state of phi now (it is then the first Newton step's).
@@ -718,14 +742,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         int means_points = 0;
         auto means = [&](const Vector& at) {
             if (means_points == 0) {
-                means_points = kAutoDensityPoints;
-                auto affordable = [&](int p) {
-                    return p <= kMaxAutoDensityPoints &&
-                           double(g.size()) * std::pow(double(p), D) <= kMaxDensitySamples;
-                };
-                while (affordable(means_points + 2) &&
-                       !(solver.resolution_gap(at, means_points + 2, means_points) <= kResolvedGap))
-                    means_points += 2;
+                int most = kAutoDensityPoints;  // (the most this grid affords)
+                while (most + 2 <= kMaxAutoDensityPoints &&
+                       double(g.size()) * std::pow(double(most + 2), D) <= kMaxDensitySamples)
+                    most += 2;
+                means_points = solver.converged_points(at, kAutoDensityPoints, most, kResolvedGap);
             }
             return means_points;
         };

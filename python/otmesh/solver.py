@@ -403,8 +403,8 @@ def _run(
         raw = _core.solve_monge_ampere(grid, compiled, opt, hooked, phi0, phis, residuals, points, predictor, limit)
     seconds = time.perf_counter() - t0
     if keep is not None:
-        points = [*raw.coarse_points, int(raw.levels[-1].density_points)] if raw.levels else []
-        keep[:] = [raw.coarse_phi, list(raw.coarse_residual), points]
+        per_grid = [*raw.coarse_points, int(raw.levels[-1].density_points)] if raw.levels else []
+        keep[:] = [raw.coarse_phi, list(raw.coarse_residual), per_grid]
     phi = raw.phi
     nodes, _ = _core.map_geometry(grid, phi, False)
     report = SolveReport(
@@ -534,8 +534,7 @@ class MongeAmpereSolver:
             raise TypeError(f"warm must be True or False, got {warm!r}")
         self.warm = warm
         self.last: MeshResult | None = None
-        self._coarse: list = []  # phi on the coarser grids of the last solve that had them, ...
-        self._base: np.ndarray | None = None  # ... and that solve's phi on this grid
+        self._coarse: list = []  # the last solve's phi on the coarser grids (if it ran nested iteration)
         self._previous: list = []  # phi of the last solves (up to 3, oldest first): the predictor
 
     @property
@@ -619,12 +618,12 @@ class MongeAmpereSolver:
         limit = 0.0
         if phi0 is None and self.warm and self.last is not None:
             # nested iteration on the change from the last solve if it ran nested iteration (a
-            # solve from the predictor, on the finest grid alone, leaves coarse grids of an older
-            # density, whose change would be several calls' worth: measured on a moving front,
-            # their warm solve failed and the cold solve replaced it; then Newton on this grid
-            # alone from the last phi), after the predictor if there is one
-            coarse = self._coarse if self._coarse and self._base is self.last.phi else None
-            start = self._base if coarse else self.last.phi
+            # solve from the predictor, on the finest grid alone, has no coarse grids: keeping an
+            # older solve's would make their change several calls' worth, and on a moving front
+            # their warm solve failed and the cold solve replaced it); else Newton on this grid
+            # alone from the last phi; the predictor before either, if there is one
+            coarse = self._coarse or None
+            start = self.last.phi
             # (on this grid alone, rho is sampled as the last solve sampled it here: a solve from
             # the same mesh then solves the same discrete equations as the last one)
             points = None if coarse else [int(self.last.report.density_points)]
@@ -654,20 +653,12 @@ class MongeAmpereSolver:
             self._previous = []  # not a solution: the sequence starts again
             if e.result is not None and e.result.invalid_cells == 0:
                 self.last = e.result  # a valid mesh is still the best start for the next call
-                self._remember(e.result, keep)
+                self._coarse = keep if keep and len(keep[0]) > 0 else []
             raise
         self.last = result
-        self._remember(result, keep)
+        self._coarse = keep if keep and len(keep[0]) > 0 else []
         self._previous = [*self._previous[-2:], result.phi]
         return result
-
-    def _remember(self, result: MeshResult, keep: list) -> None:
-        """Keep the coarse grids' phi of a solve that ran nested iteration (a solve from the
-        predictor, on the finest grid alone, leaves the last ones)."""
-        if keep and len(keep[0]) > 0:
-            self._coarse, self._base = keep, result.phi
-        elif not result.report.predicted:
-            self._coarse, self._base = [], None
 
     def _predict(self) -> np.ndarray | None:
         """phi extrapolated in time from the last solves: the polynomial through the last three
@@ -692,7 +683,7 @@ class MongeAmpereSolver:
         True
         """
         self.last = None
-        self._coarse, self._base, self._previous = [], None, []
+        self._coarse, self._previous = [], []
 
     def __repr__(self) -> str:
         nodes = " x ".join(str(v) for v in self.shape)
