@@ -966,6 +966,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 const double ctol = tn < 1.0 ? std::max(tol, 1e-4) : tol;
                 auto co = solver.newton(cphi, cs, tn, ctol, std::min(left, opt.continuation_newton), nullptr);
                 rep.newton_iterations += co.iterations;
+                int step_iterations = co.iterations;  // the step's Newton steps (both calls)
                 if (co.status == SolveStatus::MaxIterations &&
                     ((tn == 1.0 && co.residual < kOnTheWay) || co.contracting || co.full)) {
                     // the last step is converging, only not yet to its target, or its last step was
@@ -977,6 +978,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     if (more > 0) {
                         co = solver.newton(cphi, cs, tn, ctol, more, nullptr);
                         rep.newton_iterations += co.iterations;
+                        step_iterations += co.iterations;
                     }
                 }
                 // at full strength, a stall at the rounding level is the end of the path too
@@ -992,7 +994,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     }
                     t = tn;
                     ++steps;
-                    if (co.iterations <= 4) dt = std::min(1.0, 2.0 * dt);
+                    if (step_iterations <= 4) dt = std::min(1.0, 2.0 * dt);
                     last = co;
                     predict = true;
                     this_path.push_back({tn, cphi, cs});
@@ -1007,7 +1009,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     } else if (predicted) {
                         predict = false;  // the same step once more from the last point
                     } else {
-                        dt *= 0.5;
+                        // half the step that failed (dt may reach past t = 1: halving it could
+                        // try the same step again)
+                        dt = 0.5 * (tn - t);
                     }
                 }
                 reached = done && tn == 1.0;

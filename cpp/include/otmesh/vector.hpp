@@ -8,9 +8,11 @@
 /// measured here, one thread touching 4 KiB pages costs 0.5 s per GiB, two threads touching huge
 /// pages 0.2 s. Write `Vector v(n, 0.0)` or call parallel_fill when zeros are needed.
 ///
-/// Freed large blocks are kept in a bounded cache (BlockCache) and handed to the next allocation
-/// of the same size, so that repeated solves of one size (a time loop, a benchmark) do not fault
-/// and zero their working set again: up to a quarter of the machine's memory and at most 8 GiB
+/// Freed blocks of 64 KiB or more are kept in a bounded cache (BlockCache) and handed to the next
+/// allocation of the same size (in whole pages; huge pages from 4 MiB), so that repeated solves of
+/// one size (a time loop, a benchmark) do not fault and zero their working set again (malloc
+/// returns such blocks to the system: measured at 257^2, the page faults were 11% of a warm
+/// solve's time): up to a quarter of the machine's memory and at most 8 GiB
 /// (the environment variable OTMESH_CACHE_BYTES overrides it; 0 disables the cache), returned to
 /// the system by release_cached_memory().
 
@@ -55,7 +57,9 @@ template <class T>
 struct PageAllocator {
     using value_type = T;
     static constexpr std::size_t kHugePage = std::size_t(2) << 20;
-    static constexpr std::size_t kThreshold = std::size_t(4) << 20;
+    static constexpr std::size_t kThreshold = std::size_t(4) << 20;  ///< huge pages from here on.
+    static constexpr std::size_t kPage = 4096;
+    static constexpr std::size_t kCached = std::size_t(64) << 10;  ///< blocks cached from here on.
 
     PageAllocator() noexcept = default;
     template <class U>
@@ -63,13 +67,13 @@ struct PageAllocator {
 
     T* allocate(std::size_t n) {
         const std::size_t bytes = n * sizeof(T);
-        if (bytes >= kThreshold) {
-            const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+        if (bytes >= kCached) {
+            const std::size_t rounded = cached_size(bytes);
             if (void* cached = BlockCache::instance().take(rounded)) return static_cast<T*>(cached);
-            void* p = std::aligned_alloc(kHugePage, rounded);
+            void* p = bytes >= kThreshold ? std::aligned_alloc(kHugePage, rounded) : std::malloc(rounded);
             if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-            madvise(p, rounded, MADV_HUGEPAGE);  // advice only: ignored where unsupported
+            if (bytes >= kThreshold) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: ignored where unsupported
 #endif
             return static_cast<T*>(p);
         }
@@ -79,11 +83,14 @@ struct PageAllocator {
     }
     void deallocate(T* p, std::size_t n) noexcept {
         const std::size_t bytes = n * sizeof(T);
-        if (bytes >= kThreshold) {
-            const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-            if (BlockCache::instance().give(p, rounded)) return;
-        }
+        if (bytes >= kCached && BlockCache::instance().give(p, cached_size(bytes))) return;
         std::free(p);
+    }
+    /// The size of the cached block that holds `bytes`: whole huge pages from kThreshold on,
+    /// whole pages below.
+    static constexpr std::size_t cached_size(std::size_t bytes) {
+        const std::size_t unit = bytes >= kThreshold ? kHugePage : kPage;
+        return (bytes + unit - 1) / unit * unit;
     }
 
     /// Default-initialise (for double: leave undefined) instead of value-initialising.
