@@ -72,3 +72,30 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     inserted = [level for level in m.levels if tuple(level.nodes) not in originals]
     assert inserted and all(level.newton_iterations <= 30 for level in inserted)
     assert all(level.newton_iterations <= 40 for level in m.levels)
+
+
+def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
+    # Reliability campaign case 731: a sinusoidal layer (10.19, 27.4) on a 2.25 x 0.13 periodic
+    # box with 95 x 47 nodes. From the 48 x 24 grid's solution the finest grid's Newton reached
+    # max|F| ~ 1e-2 and then crawled, each step cut by the decrease test (1/2, 1/4, 1/16, ...
+    # 1/2048) until the stall test ended it: 13 steps, and 12 more from the first inserted grid
+    # (67 x 34), before the second one (80 x 40) gave a start that converged in 5 (32 in all,
+    # measured). A step cut below 1/4 now ends Newton where a grid can be inserted, whatever cut
+    # it: 26 steps, the same grids.
+    rho = otmesh.densities.sinusoid(
+        10.191558082396703,
+        27.40244737430714,
+        0.026051646891489474,
+        period=2.2525997039531416,
+        shift=1.877865017714754,
+        y0=1.2144752032008317,
+    )
+    m = otmesh.solve(
+        rho,
+        n=(95, 47),
+        domain=((1.877865017714754, 4.130464721667895), (1.149346085972108, 1.2796043204295555)),
+        bc="periodic",
+    )
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert [tuple(level.nodes) for level in m.levels] == [(25, 24), (48, 24), (67, 34), (80, 40), (95, 47)]
+    assert m.iterations < 30

@@ -160,9 +160,14 @@ constexpr double kTolMargin = 0.1;
 /// interpolation to the finer grid brings back anyway; this fraction leaves at most a tenth of it.
 constexpr double kNestedFraction = 0.1;
 
-/// A Newton step the admissible step cuts below this fraction is crawling along the edge of the
-/// admissible set (measured on the reliability campaign: from a start too far from the solution,
-/// 12-24 such steps at 2-5% of the step, growing by 10-30% a step).
+/// A Newton step the line search cuts below this fraction is crawling (measured on the
+/// reliability campaign: from a start too far from the solution, 12-24 steps along the edge of
+/// the admissible set at 2-5% of the step, growing by 10-30% a step; or, cut by the decrease
+/// test, steps at 1/4, 1/16, ... 1/2048 of the step before the stall test ends them: case 731
+/// spent 13 and 12 such finest-grid steps before each of two inserted grids). Where a grid can
+/// be inserted before this one, such a step ends Newton (campaign: the same 981 of 1000
+/// converged, the cases needing 30 or more finest-grid steps 15 -> 12: 694 40 -> 24, 731
+/// 32 -> 26, 833 31 -> 27, none slower).
 constexpr double kCrawlingStep = 0.25;
 
 /// Newton stalls when kStalledSteps steps in a row are cut by the decrease test below kStalledStep
@@ -256,7 +261,8 @@ public:
     /// within maxit steps. On return (phi, s) hold the last accepted iterate.
     /// With fast_only, a step that is not a full one halving max |F| ends the call (status
     /// MaxIterations): a trial of a cheaper discretisation. With stop_crawling, so does a step the
-    /// admissible step cut below kCrawlingStep: a start too far for Newton (see between_grids).
+    /// line search cut below kCrawlingStep (to stay untangled or to decrease ||F||_2): a start too
+    /// far for Newton (see between_grids).
     Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0,
                    bool fast_only = false, bool stop_crawling = false) {
         Outcome out;
@@ -391,8 +397,7 @@ public:
                 return stop(fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed);
             out.contracting = alpha == 1.0 && (fnew < 0.5 * fmax || norm2(st_.F) < 0.5 * f2);
             out.full = alpha == 1.0;
-            if (((fast_only && !out.contracting) || (stop_crawling && amax < 1.0 && alpha < kCrawlingStep)) &&
-                fnew > tol)
+            if (((fast_only && !out.contracting) || (stop_crawling && alpha < kCrawlingStep)) && fnew > tol)
                 return stop(SolveStatus::MaxIterations);
             fprev = fmax;
         }
