@@ -20,9 +20,10 @@ def test_a_grid_is_inserted_where_the_jump_is_too_far_for_the_density():
     m = otmesh.solve(**RING, coarsest=32)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     nodes = [tuple(level.nodes) for level in m.levels]
-    # 40 x 45 cells -> 80 x 90: the inserted grid has the geometric mean, 57 x 64 cells
-    assert nodes == [(41, 46), (58, 65), (81, 91)]
-    assert all(level.converged for level in m.levels)
+    # 40 x 45 cells -> 80 x 90: the inserted grid has the geometric mean, 57 x 64 cells (the
+    # 41 x 46 grid itself is reached through grids below it, see below_grid)
+    assert nodes[-3:] == [(41, 46), (58, 65), (81, 91)]
+    assert all(level.converged for level in m.levels[-3:])
     # 7 Newton steps on the finest grid from the inserted grid's solution (measured), no continuation
     assert m.levels[-1].continuation_steps == 0 and m.iterations <= 12
 
@@ -99,3 +100,47 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert [tuple(level.nodes) for level in m.levels] == [(25, 24), (48, 24), (67, 34), (80, 40), (95, 47)]
     assert m.iterations < 30
+
+
+# Reliability campaign case 1: a front of height 65 and width ~1/53 on a 2.88 x 0.225 box with
+# 17 x 26 nodes, so 16 x 25 cells 18 times longer than wide: one grid, nothing coarser in nested
+# iteration (it stops at 16 cells). Plain Newton from the identity fails there, and continuation
+# in the strength on that grid alone takes 112 Newton steps (measured, nested=False below).
+FRONT_ONE_GRID = dict(
+    rho=otmesh.densities.front(64.6675, 53.1632, normal=(-0.44610584413863286, 0.8949802097394991), offset=-0.511038),
+    n=(17, 26),
+    domain=((1.4527156893995463, 4.332174648133532), (0.16584488099636685, 0.39039394090953927)),
+)
+
+
+def test_a_grid_below_a_single_grid_is_solved_where_newton_from_the_identity_fails():
+    alone = otmesh.solve(**FRONT_ONE_GRID, nested=False)
+    assert alone.converged and alone.levels[0].continuation_steps > 0 and alone.iterations >= 30
+    m = otmesh.solve(**FRONT_ONE_GRID)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    # the finest grid's plain Newton crawls at once (its steps count), and a 9 x 14 grid (half the
+    # cells per axis, nested iteration's ratio) is solved first, by continuation in the strength;
+    # the finest grid is reached from it (through grids inserted between) without continuation:
+    # 18 Newton steps on it (measured)
+    assert tuple(m.levels[0].nodes) == (9, 14) and m.levels[0].converged
+    assert tuple(m.levels[-1].nodes) == (17, 26) and m.levels[-1].continuation_steps == 0
+    assert m.iterations < 30 and m.iterations == m.levels[-1].newton_iterations
+    # the grid below is not itself given one below (5 x 8; that made chains of up to 25 grids)
+    assert all(a >= b for level in m.levels for a, b in zip(level.nodes, (9, 14)))
+    # the same discrete problem as the grid alone with the same sampling of rho: both residuals
+    # <= 1e-10, the meshes agree to rounding (measured 6.8e-13 on a box 2.9 wide)
+    points = m.levels[-1].density_points
+    direct = otmesh.solve(**FRONT_ONE_GRID, nested=False, density_points=points)
+    assert max(abs(a - b).max() for a, b in zip(m.nodes, direct.nodes)) < 1e-10
+
+
+def test_no_grid_below_on_a_warm_start_or_a_grid_that_converges():
+    solver = otmesh.MongeAmpereSolver(n=FRONT_ONE_GRID["n"], domain=FRONT_ONE_GRID["domain"])
+    first = solver.solve(FRONT_ONE_GRID["rho"])
+    again = solver.solve(FRONT_ONE_GRID["rho"])
+    assert first.converged and again.converged and again.report.warm_started
+    # the warm call runs on the finest grid alone, from the last mesh (no Newton step: unchanged)
+    assert [tuple(level.nodes) for level in again.levels] == [(17, 26)] and again.iterations == 0
+    # a density plain Newton solves on the grid alone gets no grid below
+    m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=(17, 26))
+    assert [tuple(level.nodes) for level in m.levels] == [(17, 26)]

@@ -21,7 +21,9 @@ def test_continuation_halves_the_step_that_failed():
     # 12 Newton steps lost, and the budget ran out at t = 0.95 (continuation_failed, 200 steps).
     # Now the doubling counts the step's Newton steps over both calls and a failed step is halved
     # from where it ended: t = 1 in 193 steps (measured), 8 continuation steps.
-    m = otmesh.solve(**RING)
+    # (nested=False: the grid alone, as it was solved then; nested iteration now solves a grid
+    # below it first, tests/test_grid_continuation.py)
+    m = otmesh.solve(**RING, nested=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     # one grid, and plain Newton does not converge on it: the mesh is continuation's
     (level,) = m.levels

@@ -213,6 +213,37 @@ std::optional<Grid<D>> between_grids(const Grid<D>& coarse, const Grid<D>& fine)
     return Grid<D>(axes);
 }
 
+/// The fewest cells per axis of a grid below_grid makes.
+constexpr int kBelowCells = 4;
+
+/// A grid below a solve's only grid: each axis coarsened by the nested ratio, down to
+/// kBelowCells cells (none if no axis can be). Where nested iteration has no grid coarser than
+/// the finest (no axis of twice `coarsest_cells` cells) and Newton from the identity fails or
+/// crawls on it, this grid is solved first (continuation in the grid, downwards) and the finest
+/// grid started from its solution, instead of continuing in the strength on the finest grid,
+/// whose steps count. Measured on the 27 one-grid cases of the reliability campaign (n <= 31
+/// per axis): the same 26 converge, the finest-grid steps of case 1 (a front of height 65 on a
+/// 17 x 26 grid of 18:1 cells) 112 -> 18, 502 164 -> 70, 966 21 -> 14, 237 16 -> 10, 582 14 -> 8,
+/// 720 187 -> 189, 772 12 -> 17, the others within one step. (Below every first grid, finest or
+/// not, and recursively: the campaign lost a case, 980 -> 979, the chains of grids growing to 25.)
+template <int D>
+std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt) {
+    if (!opt.nested) return std::nullopt;
+    const double ratio = opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
+    std::array<Axis, D> axes = g.axes;
+    bool changed = false;
+    for (auto& a : axes) {
+        const int cells = a.n - 1;
+        const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
+        if (coarse >= kBelowCells && coarse < cells) {
+            a = a.with_nodes(coarse + 1);
+            changed = true;
+        }
+    }
+    if (!changed) return std::nullopt;
+    return Grid<D>(axes);
+}
+
 double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
 
 double norm2(const Vector& v) {
@@ -304,7 +335,7 @@ public:
             // near the solution the operator changes by O(max |F|) between steps: the previous
             // step's preconditioner is as good, and its setup is skipped
             const bool rebuild = !mg_ || !(fmax < opt_.reuse_preconditioner) || last_t_ != t;
-            disc_.linearize(st_, t, op_, L_, rebuild, fmax > kUpwindAbove ? 1.0 : 0.0);
+            disc_.linearize(st_, t, op_, L_, rebuild, upwind_far_ && fmax > kUpwindAbove ? 1.0 : 0.0);
             if (!mg_)
                 mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
             else if (rebuild)
@@ -520,6 +551,10 @@ public:
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
     void set_base(const Vector& phi) { disc_.set_base(phi); }
 
+    /// Whether the Jacobian is upwinded far from the solution (kUpwindAbove); off inside
+    /// continuation in the strength, whose steps start near a solution.
+    void set_upwind_far(bool on) { upwind_far_ = on; }
+
     int krylov_iterations() const { return krylov_; }
     const MAState<D>& state() const { return st_; }
     const MADiscretization<D>& discretization() const { return disc_; }
@@ -570,6 +605,7 @@ private:
     int krylov_ = 0;
     double last_t_ = -1.0;              ///< the strength the preconditioner was built for.
     bool current_ = false;              ///< st_ is the state (with gradient) of the next newton's phi.
+    bool upwind_far_ = true;            ///< see set_upwind_far.
     const Vector* last_phi_ = nullptr;  ///< the phi of the last newton call, its strength and s
     double last_t_eval_ = -1.0, last_s_ = 0.0;
 };
@@ -912,16 +948,40 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 rep.newton_iterations += o.iterations;
             }
         } else {
+            // the first grid of a cold solve: where Newton from the identity fails or crawls, a
+            // coarser grid is solved first and this one started from it (see below_grid); a grid
+            // after a coarser one that failed starts cold without
+            const std::optional<Grid<D>> below =
+                l == 0 && finest && !warm_start.phi ? below_grid(g, opt) : std::nullopt;
             phi = filled(g.size(), 0.0);
             if (auto_points) choose_points(phi, false);
             s = solver.initial_s(phi);
             const Vector phi_start = phi;
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist);
+            // (on the finest grid, whose steps count, plain Newton that crawls stops at once)
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, below.has_value() && finest);
             rep.newton_iterations += o.iterations;
             // (a stall at the rounding level is retried too: the other sampling's level differs)
             if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
-                o = solver.newton(phi, s, 1.0, tol, second_max(), hist);
+                o = solver.newton(phi, s, 1.0, tol, second_max(), hist, 0.0, false, below.has_value() && finest);
                 rep.newton_iterations += o.iterations;
+            }
+            if (below && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
+                if (finest) {
+                    carried = rep.newton_iterations;
+                } else {
+                    rep.krylov_iterations = solver.krylov_iterations();
+                    rep.density_points = solver.points();
+                    rep.residual = o.residual;
+                    rep.skipped = true;
+                    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+                    res.krylov_iterations += rep.krylov_iterations;
+                    res.levels.push_back(rep);
+                }
+                grids.insert(grids.begin(), *below);
+                is_inserted.insert(is_inserted.begin(), true);
+                nl = int(grids.size());
+                l = -1;
+                continue;
             }
         }
         if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
@@ -936,6 +996,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             solver.set_base({});
             int steps = 0;
             bool reached = false, predict = true, on_path = follow;
+            // each step starts near the solution at the last strength (the secant prediction
+            // mostly at max|F| 1-2): there the upwinded Jacobian's steps converge only linearly
+            // (case 720, one 21 x 26 grid, a step to t = 0.625: max|F| 1.8, 1.65, 1.64, 1.42,
+            // 1.06, 0.80, 0.67, then quadratically once below 1), while the exact Jacobian's
+            // steps, damped where they would fold the mesh, converge as soon as they are full
+            // ones (measured on the reliability campaign: 980 -> 983 converged, 720 among them)
+            solver.set_upwind_far(false);
             std::size_t next = 0;  // the coarser path's point to step to
             typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
@@ -1021,6 +1088,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 }
                 reached = done && tn == 1.0;
             }
+            solver.set_upwind_far(true);
             rep.continuation_steps = steps;
             if (reached && !(last.residual > o.residual)) {
                 phi = cphi;
