@@ -173,3 +173,18 @@ def test_the_mean_takes_the_points_it_needs():
     # rho_h is the mean at the points the finest grid took
     p = m.report.density_points
     assert np.max(np.abs(m.report.rho_h / _dual_cell_means(m, p) - 1)) < 1e-12
+
+
+def test_node_values_that_crawl_give_way_to_the_means_at_once():
+    # Reliability campaign case 661: a ring of height 399 on a 0.785 x 2.93 box, 85 x 116 nodes.
+    # On its 85 x 116 grid, started from the 71 x 98 grid's adapted mesh, auto sampling chose node
+    # values (the gap predicted from the coarser grid was under 5%), and Newton with them took 12
+    # steps cut to 0.17-0.5 by the line search before the means converged in 7 (38 finest-grid
+    # steps in all, with the attempts before an inserted grid). Node values now end at their
+    # first step cut below 1/4 (kCrawlingStep): 11 finest-grid steps (measured), the means'.
+    rho = D.ring(399.373, 12.346, 0.184296, centre=(0.791687, -0.595711))
+    kw = dict(n=(85, 116), domain=((0.10308749790140093, 0.8877081514815761), (-0.9480586077883011, 1.982611040081808)))
+    m = otmesh.solve(rho, **kw)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.iterations < 30
+    assert m.levels[-1].density_points > 1 and m.levels[-1].continuation_steps == 0

@@ -911,8 +911,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const Vector phi_start = phi;
             const double s_start = s;
             const double rel = finest ? 0.0 : kNestedFraction * shrink;
-            // (with a grid to insert before this one, Newton that crawls from here stops at once)
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, mid.has_value());
+            // (with a grid to insert before this one, Newton that crawls from here stops at once;
+            // so do node values that auto sampling chose, for the means: campaign case 661 took
+            // 12 node-value steps crawling at 0.17-0.5 of the step on its 85 x 116 grid, then
+            // 7 with the means; at the first crawling step, 38 -> 11 finest-grid steps, 202
+            // 31 -> 26, 140 21 -> 30; campaign: the same 983 converged, 30 or more finest steps 11 -> 10)
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial,
+                              mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow));
             rep.newton_iterations += o.iterations;
             if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < budget) {
                 // node values left Newton's fast regime: the means, as if chosen up front
