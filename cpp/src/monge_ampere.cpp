@@ -760,7 +760,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
         std::vector<PathPoint> this_path;
-        const bool follow = l > 0 && have_guess && !path.empty();
+        // (after a coarser grid whose continuation fell short of t = 1 this grid starts from the
+        // identity, and its continuation follows that grid's path as far as it went)
+        const bool follow = l > 0 && !path.empty();
         Vector base;  // phi = base + (Newton's unknown)
         // plain Newton that has not converged within twice a continuation step's allowance is
         // not going to: the rest of the grid's steps go to continuation
@@ -953,35 +955,27 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 rep.newton_iterations += o.iterations;
             }
         } else {
-            // the first grid of a cold solve: where Newton from the identity fails or crawls, a
-            // coarser grid is solved first and this one started from it (see below_grid); a grid
-            // after a coarser one that failed starts cold without
+            // a solve's only grid, cold: where Newton from the identity fails or crawls, a coarser
+            // grid is solved first and this one started from it (see below_grid)
             const std::optional<Grid<D>> below =
                 l == 0 && finest && !warm_start.phi ? below_grid(g, opt) : std::nullopt;
             phi = filled(g.size(), 0.0);
             if (auto_points) choose_points(phi, false);
             s = solver.initial_s(phi);
             const Vector phi_start = phi;
-            // (on the finest grid, whose steps count, plain Newton that crawls stops at once)
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, below.has_value() && finest);
+            // plain Newton that crawls stops at once with a grid below to solve (on the finest grid,
+            // whose steps count) or a coarser path to follow, and the other sampling is then not
+            // tried (the path is cheaper)
+            const bool quit = below.has_value() || follow;
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, quit);
             rep.newton_iterations += o.iterations;
             // (a stall at the rounding level is retried too: the other sampling's level differs)
-            if (o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
-                o = solver.newton(phi, s, 1.0, tol, second_max(), hist, 0.0, false, below.has_value() && finest);
+            if (!follow && o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
+                o = solver.newton(phi, s, 1.0, tol, second_max(), hist, 0.0, false, quit);
                 rep.newton_iterations += o.iterations;
             }
             if (below && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
-                if (finest) {
-                    carried = rep.newton_iterations;
-                } else {
-                    rep.krylov_iterations = solver.krylov_iterations();
-                    rep.density_points = solver.points();
-                    rep.residual = o.residual;
-                    rep.skipped = true;
-                    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-                    res.krylov_iterations += rep.krylov_iterations;
-                    res.levels.push_back(rep);
-                }
+                carried = rep.newton_iterations;  // (below: this is the finest grid)
                 grids.insert(grids.begin(), *below);
                 is_inserted.insert(is_inserted.begin(), true);
                 nl = int(grids.size());
@@ -1154,7 +1148,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         }
         // (a grid that converged without continuation leaves no path: the next one's plain
         // Newton from its solution is then the usual start)
-        path = rep.converged && rep.continuation_steps > 0 ? std::move(this_path) : std::vector<PathPoint>{};
+        // A coarse grid whose continuation fell short leaves the path it made: the next grid,
+        // started from the identity, follows it that far before stepping on its own (measured on
+        // the reliability campaign: 983 -> 985 converged, 220 546 269 gained, 56 lost (its next
+        // grid's plain Newton had converged in 24 steps); 30 or more finest-grid steps 10 -> 11;
+        // with plain Newton and the other sampling tried before the path as usual: 985 and 12)
+        path =
+            (rep.converged || !finest) && rep.continuation_steps > 0 ? std::move(this_path) : std::vector<PathPoint>{};
         if (!rep.converged && !finest) {
             // an unresolved coarse grid: drop it, the next grid starts from the identity
             rep.skipped = true;
