@@ -36,29 +36,43 @@ std::string to_string(SolveStatus s) {
     return "unknown";
 }
 
+namespace {
+
+/// Cells of a grid of nested iteration / cells of the next coarser one: `nested_ratio`, or
+/// 2^(2/D), so that each coarser grid has a quarter of the next one's nodes in any dimension.
+template <int D>
+double nested_ratio(const NewtonOptions& opt) {
+    return opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
+}
+
+/// g with each axis coarsened by `ratio` where that leaves at least floor_cells cells (none if no
+/// axis can be).
+template <int D>
+std::optional<Grid<D>> coarsened(const Grid<D>& g, double ratio, int floor_cells) {
+    std::array<Axis, D> axes = g.axes;
+    bool changed = false;
+    for (auto& a : axes) {
+        const int cells = a.n - 1;
+        // halving keeps the grids nested (every other node); other ratios round
+        const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
+        if (coarse >= floor_cells && coarse < cells) {
+            a = a.with_nodes(coarse + 1);
+            changed = true;
+        }
+    }
+    if (!changed) return std::nullopt;
+    return Grid<D>(axes);
+}
+
+}  // namespace
+
 template <int D>
 std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& opt) {
     std::vector<Grid<D>> out{grid};
     if (!opt.nested) return out;
     const int floor_cells = std::max(2, opt.coarsest_cells);
-    // 2^(2/D): each coarser grid has a quarter of the next one's nodes in any dimension
-    const double ratio = opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
-    while (true) {
-        const Grid<D>& g = out.back();
-        std::array<Axis, D> axes = g.axes;
-        bool changed = false;
-        for (auto& a : axes) {
-            const int cells = a.n - 1;
-            // halving keeps the grids nested (every other node); other ratios round
-            const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
-            if (coarse >= floor_cells && coarse < cells) {
-                a = a.with_nodes(coarse + 1);
-                changed = true;
-            }
-        }
-        if (!changed) break;
-        out.push_back(Grid<D>(axes));
-    }
+    const double ratio = nested_ratio<D>(opt);
+    while (std::optional<Grid<D>> c = coarsened(out.back(), ratio, floor_cells)) out.push_back(*c);
     std::reverse(out.begin(), out.end());
     return out;
 }
@@ -229,19 +243,7 @@ constexpr int kBelowCells = 4;
 template <int D>
 std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt) {
     if (!opt.nested) return std::nullopt;
-    const double ratio = opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
-    std::array<Axis, D> axes = g.axes;
-    bool changed = false;
-    for (auto& a : axes) {
-        const int cells = a.n - 1;
-        const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
-        if (coarse >= kBelowCells && coarse < cells) {
-            a = a.with_nodes(coarse + 1);
-            changed = true;
-        }
-    }
-    if (!changed) return std::nullopt;
-    return Grid<D>(axes);
+    return coarsened(g, nested_ratio<D>(opt), kBelowCells);
 }
 
 double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
