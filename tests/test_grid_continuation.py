@@ -64,15 +64,23 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     # (with the means' points chosen per grid, 5-9 here, this 6-digit copy of the case now ends
     # in a ConvergenceError after inserted grids that used their share; the campaign's own case
     # 546 converges, 19 s. Before: 9 finest steps from the 65 x 63 grid's solution.) With
-    # max_iterations = 40 each inserted grid gets 30 steps, its plain Newton attempts included
-    # (they took 36 on the 92 x 89 grid before those were counted against the share)
+    # max_iterations = 40 each inserted grid gets 3/4 of its allowance, its plain Newton attempts
+    # included (they took 36 on the 92 x 89 grid before those were counted against the share);
+    # the allowance is 40 on the finest grid and min(k, 4) times that on a grid with k times
+    # fewer nodes (about the same work)
     m = otmesh.solve(**FRONT, check=False, max_iterations=40)
     assert m.invalid_cells == 0
     assert m.converged == (m.residual <= 1e-10)
     originals = {(17, 17), (33, 32), (65, 63), (129, 125)}
+
+    def allowance(level) -> float:
+        return 40 * min(4.0, max(1.0, (129 * 125) / (level.nodes[0] * level.nodes[1])))
+
     inserted = [level for level in m.levels if tuple(level.nodes) not in originals]
-    assert inserted and all(level.newton_iterations <= 30 for level in inserted)
-    assert all(level.newton_iterations <= 40 for level in m.levels)
+    assert inserted and all(level.newton_iterations <= int(0.75 * allowance(level)) for level in inserted)
+    assert all(level.newton_iterations <= allowance(level) for level in m.levels)
+    # the share binds: an inserted grid ran out at exactly its share (the 92 x 89 one: 59 steps)
+    assert any(not level.converged and level.newton_iterations == int(0.75 * allowance(level)) for level in inserted)
 
 
 def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():

@@ -32,20 +32,29 @@ def test_continuation_halves_the_step_that_failed():
 
 def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     # Reliability campaign case 220: a front of height 299 on a 0.11 x 2.70 box, 72 x 115 nodes.
-    # Between the 19 x 30 and 37 x 58 grids two grids are inserted; the first, 22 x 35, runs out
-    # of its share of the budget in continuation (7 steps, t short of 1). The 26 x 42 grid after
-    # it starts from the identity: it used to continue from t = 0 on its own path and ran out too,
-    # and so did every grid after it (ConvergenceError after 200 finest-grid steps). It now steps
-    # through the failed grid's path as far as that went and on from there: it converges, and the
-    # finer grids from its solution (7 finest-grid steps, measured).
+    # Between the 19 x 30 and 37 x 58 grids two grids are inserted; the first, 22 x 35, needs 190
+    # Newton steps of continuation (9 steps). With max_iterations = 60 it gets 180 (3/4 of 4 x 60:
+    # an inserted grid with 4 or more times fewer nodes than the finest) and falls short of t = 1.
+    # The 26 x 42 grid after it starts from the identity: it used to continue from t = 0 on its
+    # own path (with the default budget then, it ran out, and so did every grid after it). It now
+    # steps through the failed grid's path as far as that went and on from there: it converges,
+    # and the finer grids from its solution (7 finest-grid steps, measured).
     rho = D.front(298.884, 164.759, normal=(0.2179172326535338, 0.9759672534017858), offset=-0.683381)
     domain = ((-1.192646043560874, -1.0826297020410163), (-0.6707039136287016, 2.0265451595263126))
-    m = otmesh.solve(rho, n=(72, 115), domain=domain)
+    m = otmesh.solve(rho, n=(72, 115), domain=domain, max_iterations=60)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     # a grid whose continuation fell short, then one that continued along its path and converged
-    pairs = list(zip(m.levels, m.levels[1:]))
-    assert any(
-        a.skipped and not a.converged and a.continuation_steps > 0 and b.converged and b.continuation_steps > 0
-        for a, b in pairs
-    )
+    pairs = [
+        (a, b)
+        for a, b in zip(m.levels, m.levels[1:])
+        if a.skipped and not a.converged and a.continuation_steps > 0 and b.converged and b.continuation_steps > 0
+    ]
+    assert len(pairs) == 1
+    (failed, follower) = pairs[0]
+    assert tuple(follower.nodes) == (26, 42)
+    # the path saved it Newton steps: the same grid's own continuation from the identity takes
+    # more (186 against 145, measured)
+    alone = otmesh.solve(rho, n=(26, 42), domain=domain, nested=False)
+    assert alone.levels[-1].continuation_steps > 0
+    assert follower.newton_iterations < alone.iterations

@@ -196,6 +196,15 @@ constexpr int kStalledSteps = 3;
 /// inserted grids that need most of a grid's budget mostly fail, and so does what follows them).
 constexpr double kInsertedShare = 0.75;
 
+/// A grid with k times fewer nodes than the finest one may take min(k, kCoarseWork) times
+/// max_iterations Newton steps (its steps cost about 1/k of the finest grid's: the same work, at
+/// most kCoarseWork = 4 times the steps, the ratio of one nested-iteration level in 2-D). A coarse
+/// grid's continuation in the strength is what every finer grid starts from, and on thin boxes
+/// with sub-cell features it took 176-349 Newton steps of 12 x 15 to 31 x 49 nodes (measured on
+/// the reliability campaign: with max_iterations = 1000, 6 of the 15 failures then converge in
+/// 8-27 finest-grid steps; with this budget 985 -> 992 of 1000 converge, none lost).
+constexpr double kCoarseWork = 4.0;
+
 /// Grids nested iteration may insert between two of its own grids (continuation in the grid, see
 /// between_grids).
 constexpr int kMaxInsertedGrids = 4;
@@ -755,10 +764,12 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         LevelReport rep;
         for (int a = 0; a < D; ++a) rep.nodes.push_back(g.axis(a).n);
         if (finest) rep.newton_iterations = carried;
-        // Newton steps this grid may take: an inserted grid is a step towards the next one, and
-        // gets kInsertedShare of them (the rest of the time is the next grid's)
-        const int budget = is_inserted[std::size_t(l)] ? std::max(1, int(kInsertedShare * double(opt.max_iterations)))
-                                                       : opt.max_iterations;
+        // Newton steps this grid may take: a coarser grid's cost less (kCoarseWork); an inserted
+        // grid is a step towards the next one, and gets kInsertedShare of them (the rest of the
+        // time is the next grid's)
+        const double work = std::min(kCoarseWork, std::max(1.0, double(grid.size()) / double(g.size())));
+        const int budget =
+            std::max(1, int(work * (is_inserted[std::size_t(l)] ? kInsertedShare : 1.0) * double(opt.max_iterations)));
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
         std::vector<PathPoint> this_path;

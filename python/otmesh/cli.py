@@ -372,7 +372,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--rtol", type=float, default=1e-10, help="target max |F| (default 1e-10)")
     s.add_argument(
-        "--max-iterations", type=int, default=200, help="Newton steps per grid, continuation included (default 200)"
+        "--max-iterations",
+        type=int,
+        default=200,
+        help="Newton steps on the finest grid, continuation included; a coarser grid with k times "
+        "fewer nodes may take min(k, 4) times as many (default 200)",
     )
     s.add_argument("--coarsest", type=int, default=16, help="cells per axis of the coarsest nested grid (default 16)")
     o = mp.add_argument_group("output")

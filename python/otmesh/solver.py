@@ -264,8 +264,11 @@ def solve(
     rtol : float
         Target for max |F|, F = log rho + log det(I + H phi) - log theta_h.
     max_iterations : int
-        Newton steps allowed on each grid, continuation included (plain Newton gets at most
-        twice a continuation step's 12 before continuation takes over).
+        Newton steps allowed on the finest grid, continuation included (plain Newton gets at
+        most twice a continuation step's 12 before continuation takes over). A coarser grid with
+        k times fewer nodes may take min(k, 4) times as many (about the same work: a coarse
+        grid's continuation is what the finer grids start from); a grid inserted between two of
+        nested iteration's takes 3/4 of its allowance.
     check : bool
         Raise :class:`ConvergenceError` if the target is not reached (else return a result with
         ``converged=False``; its mesh is still untangled).

@@ -28,7 +28,9 @@
 namespace otmesh {
 
 struct NewtonOptions {
-    int max_iterations = 200;           ///< Newton steps allowed on each grid, continuation included.
+    int max_iterations = 200;           ///< Newton steps allowed on the finest grid, continuation
+                                        ///< included; a grid with k times fewer nodes may take
+                                        ///< min(k, 4) times as many (about the same work).
     double rtol = 1e-10;                ///< target for max |F| on the finest grid.
     bool nested = true;                 ///< nested iteration from coarser grids.
     int coarsest_cells = 16;            ///< nested iteration never coarsens an axis below this.
