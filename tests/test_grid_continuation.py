@@ -122,17 +122,20 @@ FRONT_ONE_GRID = dict(
 
 
 def test_a_grid_below_a_single_grid_is_solved_where_newton_from_the_identity_fails():
+    # alone, plain Newton from the identity crawls at max |F| ~ 2 for 20 steps before it converges
+    # (27 steps, measured; 112 by continuation in the strength before a plain attempt converging
+    # at the end of its allowance was let finish)
     alone = otmesh.solve(**FRONT_ONE_GRID, nested=False)
-    assert alone.converged and alone.levels[0].continuation_steps > 0 and alone.iterations >= 30
+    assert alone.converged and alone.iterations >= 24
     m = otmesh.solve(**FRONT_ONE_GRID)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     # the finest grid's plain Newton crawls at once (its steps count), and a 9 x 14 grid (half the
     # cells per axis, nested iteration's ratio) is solved first, by continuation in the strength;
     # the finest grid is reached from it (through grids inserted between) without continuation:
-    # 18 Newton steps on it (measured)
+    # 16 Newton steps on it (measured)
     assert tuple(m.levels[0].nodes) == (9, 14) and m.levels[0].converged
     assert tuple(m.levels[-1].nodes) == (17, 26) and m.levels[-1].continuation_steps == 0
-    assert m.iterations < 30 and m.iterations == m.levels[-1].newton_iterations
+    assert m.iterations < 20 and m.iterations == m.levels[-1].newton_iterations
     # the grid below is not itself given one below (5 x 8; that made chains of up to 25 grids)
     assert all(a >= b for level in m.levels for a, b in zip(level.nodes, (9, 14)))
     # the same discrete problem as the grid alone with the same sampling of rho: both residuals
@@ -152,3 +155,27 @@ def test_no_grid_below_on_a_warm_start_or_a_grid_that_converges():
     # a density plain Newton solves on the grid alone gets no grid below
     m = otmesh.solve(otmesh.densities.ring(10, 100, 0.25), n=(17, 26))
     assert [tuple(level.nodes) for level in m.levels] == [(17, 26)]
+
+
+def test_plain_newton_that_is_converging_when_its_allowance_ends_finishes():
+    # Reliability campaign case 140: a bump of height 321, about 7 cells wide, on a 0.43 x 0.49
+    # box with 82 x 81 nodes. From the 59 x 58 grid's solution, node values on the finest grid
+    # took their 12 steps (max |F| 2.0 -> ... 0.42, 0.23, 0.031: the last two full steps that
+    # shrank it) and were discarded; a 70 x 69 grid was inserted below, the same 12 steps ran out
+    # at 0.036 again, and the means then converged: 30 finest-grid steps. A plain attempt whose
+    # last step was a full one that halved max |F| or ||F||_2 now gets one more allowance: the
+    # same 12 steps, then 6.3e-4, 2.3e-7, 3.6e-12 (measured): 15 steps, no grid inserted.
+    rho = otmesh.densities.ring(320.753, 664.035, 0.0, centre=(1.66582, 2.05124))
+    m = otmesh.solve(rho, n=(82, 81), domain=((1.554257, 1.98467), (1.663024, 2.153498)))
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.iterations < 30
+    finest = m.levels[-1]
+    assert tuple(finest.nodes) == (82, 81) and finest.continuation_steps == 0
+    # one run of Newton on the finest grid: one history entry per step plus the start, the
+    # allowance of 12 passed, and the steps after it converging quadratically
+    assert len(m.history) == m.iterations + 1 and m.iterations > 12
+    h = m.history
+    assert all(h[k + 1] < 0.5 * h[k] for k in range(11, len(h) - 1))
+    # no grid inserted below it: the grid before is one of nested iteration's own (41 x 40.5 cells
+    # halved) or one inserted below that, never one between it and the finest
+    assert all(level.nodes[0] < 60 for level in m.levels[:-1])

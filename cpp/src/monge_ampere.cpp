@@ -297,6 +297,7 @@ public:
         double residual = 0.0;
         bool contracting = false;  ///< the last step was a full Newton step that halved max |F| or ||F||_2.
         bool full = false;         ///< the last step was a full Newton step (past the damped phase).
+        double target = 0.0;       ///< the max |F| the call aimed at (tol, or rel times the start's).
     };
 
     /// Newton from (phi, s) at strength t to max |F| <= max(tol, rel * (max |F| at the start))
@@ -332,6 +333,7 @@ public:
             if (history) history->push_back(fmax);
             if (cb_) cb_(level_, nlevels_, it, fmax);
             if (it == 0) tol = std::max(tol, rel * fmax);
+            out.target = tol;
             if (fmax <= tol) {
                 out.status = SolveStatus::Converged;
                 last_s_ = s;
@@ -815,6 +817,20 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             return true;
         };
         auto second_max = [&] { return std::min(opt.continuation_newton, budget - rep.newton_iterations); };
+        // plain Newton whose allowance ran out just as its last step was a full one that halved
+        // max |F| or ||F||_2 is converging: it gets one more allowance (a continuation step's)
+        // to the same target rather than being discarded (campaign case 140, a bump of height
+        // 321 seven cells wide: on its 82 x 81 grid node values ran out at 0.42, 0.23, 0.031 of
+        // max |F|; a grid was inserted below, the same 12 steps ran out at 0.036 again, and the
+        // means then converged: 30 finest-grid steps)
+        auto finish = [&](typename LevelSolver<D>::Outcome out, Vector* h, bool fast_only, bool stop_crawling) {
+            const int more = std::min(opt.continuation_newton, budget - rep.newton_iterations);
+            if (out.status != SolveStatus::MaxIterations || !out.contracting || more <= 0) return out;
+            if (h && !h->empty()) h->pop_back();  // (the next call records the same start again)
+            const auto next = solver.newton(phi, s, 1.0, out.target, more, h, 0.0, fast_only, stop_crawling);
+            rep.newton_iterations += next.iterations;
+            return next;
+        };
         // auto sampling: rho's means over the dual cells of the start's mesh are compared with its
         // node values; a grid where they differ by more than kResolvedGap averages. The gap falls
         // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
@@ -931,9 +947,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // 12 node-value steps crawling at 0.17-0.5 of the step on its 85 x 116 grid, then
             // 7 with the means; at the first crawling step, 38 -> 11 finest-grid steps, 202
             // 31 -> 26, 140 21 -> 30; campaign: the same 983 converged, 30 or more finest steps 11 -> 10)
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial,
-                              mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow));
+            const bool crawl = mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow);
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, crawl);
             rep.newton_iterations += o.iterations;
+            o = finish(o, hist, trial, crawl);
             if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < budget) {
                 // node values left Newton's fast regime: the means, as if chosen up front
                 solver.set_points(means(phi_start));
@@ -942,6 +959,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, budget - rep.newton_iterations), hist, rel,
                                   false, mid.has_value());
                 rep.newton_iterations += o.iterations;
+                o = finish(o, hist, false, mid.has_value());
             }
             if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 // Newton does not get from the last grid's solution to this grid's: a grid between
@@ -966,6 +984,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (!follow && o.status != SolveStatus::Converged && resample(phi, s, phi_start, s_start, false)) {
                 o = solver.newton(phi, s, 1.0, tol, second_max(), hist, rel);
                 rep.newton_iterations += o.iterations;
+                o = finish(o, hist, false, false);
             }
         } else {
             // a solve's only grid, cold: where Newton from the identity fails or crawls, a coarser
@@ -982,10 +1001,12 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const bool quit = below.has_value() || follow;
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, quit);
             rep.newton_iterations += o.iterations;
+            o = finish(o, hist, false, quit);
             // (a stall at the rounding level is retried too: the other sampling's level differs)
             if (!follow && o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
                 o = solver.newton(phi, s, 1.0, tol, second_max(), hist, 0.0, false, quit);
                 rep.newton_iterations += o.iterations;
+                o = finish(o, hist, false, quit);
             }
             if (below && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 carried = rep.newton_iterations;  // (below: this is the finest grid)
