@@ -130,3 +130,36 @@ def test_sampled_bad_values_are_counted_once_and_located():
     x = np.linspace(0.0, 1.0, 9)[:, None] * np.ones((1, 9))
     rho = otmesh.densities.sampled(np.exp(np.log(1e-300) * (1 - x) + np.log(1e300) * x), ((0, 1), (0, 1)))
     assert np.isclose(float(rho(0.5, 0.5)), 1.0, rtol=1e-9)
+
+
+def test_a_density_not_periodic_on_a_periodic_axis_is_named():
+    import warnings
+
+    from otmesh.errors import PeriodicityWarning
+
+    # The paper's sinusoidal layer (50, 10) on the unit box: periodic in x (period 1), not in y,
+    # where rho is 51 at y = 0 (the layer crosses it) and 1 + 50 sech^2(10 (1 - 0.2 sin)) ~ 1 at
+    # y = 1: a jump of about 50 across the y seam of a torus
+    layer = D.sinusoid(50, 10)
+    with pytest.warns(PeriodicityWarning, match=r"axis 1 \(periodic\): it differs by up to 5\d") as rec:
+        otmesh.solve(layer, n=17, bc=("periodic", "periodic"), check=False)
+    assert len(rec) == 1  # not on axis 0, where the layer is periodic
+    # periodic where the box is: no warning (the layer with a Neumann y axis, a periodic shock)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PeriodicityWarning)
+        otmesh.solve(layer, n=17, bc=("periodic", "neumann"))
+        otmesh.solve(D.linear_shock(10, 20, (1, 2)), n=17, bc="periodic")
+        otmesh.MongeAmpereSolver(n=17, bc="periodic").solve(D.linear_shock(10, 20, (1, 2)))
+    # and the reusable solver names it too
+    with pytest.warns(PeriodicityWarning, match="axis 1"):
+        otmesh.MongeAmpereSolver(n=17, bc="periodic").solve(layer, check=False)
+
+
+def test_the_cli_says_a_warning_in_one_line(capsys):
+    from otmesh.cli import main
+
+    # a ring centred at (0.4, 0.4) of the unit box, cut by both seams of the torus
+    args = ["mesh", "--density", "ring", "--centre", "0.4", "0.4", "--n", "17", "--bc", "periodic"]
+    assert main([*args, "--progress", "off"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and all(line.startswith("otmesh: warning: rho is not periodic on axis") for line in err)

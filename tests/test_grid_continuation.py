@@ -2,6 +2,8 @@
 coarser grid's solution, a grid between the two is solved first (issue 10: better continuation
 paths, in the grid)."""
 
+import pytest
+
 import otmesh
 
 # A ring of width 3e-4 and height 62 on a 0.154 x 0.242 box with 81 x 91 nodes (reliability
@@ -83,14 +85,16 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     assert any(not level.converged and level.newton_iterations == int(0.75 * allowance(level)) for level in inserted)
 
 
+@pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
 def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
     # Reliability campaign case 731: a sinusoidal layer (10.19, 27.4) on a 2.25 x 0.13 periodic
-    # box with 95 x 47 nodes. From the 48 x 24 grid's solution the finest grid's Newton reached
-    # max|F| ~ 1e-2 and then crawled, each step cut by the decrease test (1/2, 1/4, 1/16, ...
-    # 1/2048) until the stall test ended it: 13 steps, and 12 more from the first inserted grid
-    # (67 x 34), before the second one (80 x 40) gave a start that converged in 5 (32 in all,
-    # measured). A step cut below 1/4 now ends Newton where a grid can be inserted, whatever cut
-    # it: 26 steps, the same grids.
+    # box with 95 x 47 nodes (periodic in y too, where the layer is not: rho jumps by 3.6 across
+    # that seam, as the campaign draws it; the solve warns so). From the 48 x 24 grid's solution
+    # the finest grid's Newton reached max|F| ~ 1e-2 and then crawled, each step cut by the
+    # decrease test (1/2, 1/4, 1/16, ... 1/2048) until the stall test ended it: 13 steps, and 12
+    # more from the first inserted grid (67 x 34), before the second one (80 x 40) gave a start
+    # that converged in 5 (32 in all, measured). A step cut below 1/4 now ends Newton where a
+    # grid can be inserted, whatever cut it: 26 steps, the same grids.
     rho = otmesh.densities.sinusoid(
         10.191558082396703,
         27.40244737430714,

@@ -76,7 +76,7 @@ def test_points_outside_the_box_are_refused_or_clipped(ring2):
 
 def test_periodic_axis_repeats_the_map():
     m = otmesh.solve(
-        otmesh.densities.front(20, 0.1, normal=(1.0, 0.3)),
+        otmesh.densities.ring(20, 50, 0.2, centre=(0.5, 0.5)),  # periodic in x: equal at x = 0 and 1
         n=(24, 17),
         domain=((0, 1), (0, 1)),
         bc=("periodic", "neumann"),

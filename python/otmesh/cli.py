@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import warnings
 
 from . import densities
 from .errors import ConvergenceError
@@ -574,6 +575,20 @@ def main(argv=None) -> int:
     """
     parser = build_parser()
     a = parser.parse_args(argv)
+    with warnings.catch_warnings():
+        # a warning (a density not periodic on a periodic axis, a tangled export) is one line,
+        # said once, whatever the interpreter's warning filters
+        warnings.simplefilter("default")
+        warnings.showwarning = _one_line_warning
+        return _command(parser, a)
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"otmesh: warning: {message}", file=sys.stderr)
+
+
+def _command(parser: argparse.ArgumentParser, a: argparse.Namespace) -> int:
+    """The command a names, run (see main)."""
     if a.command is None:
         parser.print_help()
         return 2

@@ -435,7 +435,7 @@ def sinusoid(
     --------
     >>> import numpy as np, otmesh
     >>> rho = otmesh.densities.sinusoid(0.5, 0.5)
-    >>> m = otmesh.solve(rho, n=17, bc='periodic')
+    >>> m = otmesh.solve(rho, n=17, bc=('periodic', 'neumann'))  # periodic in x only
     >>> m.converged
     True
     """

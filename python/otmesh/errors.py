@@ -1,4 +1,4 @@
-"""Exceptions raised by otmesh."""
+"""Exceptions and warnings raised by otmesh."""
 
 from __future__ import annotations
 
@@ -60,3 +60,24 @@ class MovingMeshError(ValueError):
         self.step = int(step)
         self.value = value
         self.state = state
+
+
+class PeriodicityWarning(UserWarning):
+    """A density that is not periodic on a periodic axis: it jumps across the box's seam there.
+
+    On a periodic axis the solve wraps positions into the box, so such a density is discontinuous
+    on the torus, and its sampled equation is discontinuous in the mesh where cells straddle the
+    seam (the reliability campaign's failures include sinusoidal layers whose density jumps by
+    2.7-140 across a periodic side). Issued before the solve when the density on the two sides
+    differs by more than 1e-3 of its largest value there; the solve then goes on as asked.
+
+    Examples
+    --------
+    >>> import warnings, otmesh
+    >>> layer = otmesh.densities.sinusoid(50, 10)  # periodic in x, not in y
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     m = otmesh.solve(layer, n=17, bc=("periodic", "periodic"), check=False)
+    >>> [str(w.message).split(":")[0] for w in caught]
+    ['rho is not periodic on axis 1 (periodic)']
+    """
