@@ -198,7 +198,7 @@ constexpr double kInsertedShare = 0.75;
 
 /// A grid with k times fewer nodes than the finest one may take min(k, kCoarseWork) times
 /// max_iterations Newton steps (its steps cost about 1/k of the finest grid's: the same work, at
-/// most kCoarseWork = 4 times the steps, the ratio of one nested-iteration level in 2-D). A coarse
+/// most kCoarseWork = 4 times the steps, the ratio of one nested-iteration level). A coarse
 /// grid's continuation in the strength is what every finer grid starts from, and on thin boxes
 /// with sub-cell features it took 176-349 Newton steps of 12 x 15 to 31 x 49 nodes (measured on
 /// the reliability campaign: with max_iterations = 1000, 6 of the 15 failures then converge in
