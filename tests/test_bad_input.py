@@ -153,6 +153,17 @@ def test_a_density_not_periodic_on_a_periodic_axis_is_named():
     # and the reusable solver names it too
     with pytest.warns(PeriodicityWarning, match="axis 1"):
         otmesh.MongeAmpereSolver(n=17, bc="periodic").solve(layer, check=False)
+    # in 3-D, on the one axis where rho is not periodic: 1 + cos(2 pi x) / 2 + z / 10 on a
+    # 1 x 2 x 3 box differs by exactly 3 / 10 between z = 0 and z = 3 (of at most 1.8 there)
+    with pytest.warns(PeriodicityWarning, match=r"axis 2 \(periodic\): it differs by up to 0\.3 \(of 1\.8\)") as rec:
+        otmesh.solve(
+            lambda x, y, z: 1 + 0.5 * np.cos(2 * np.pi * x) + 0.1 * z,
+            n=9,
+            domain=((0, 1), (0, 2), (0, 3)),
+            bc="periodic",
+            check=False,
+        )
+    assert len(rec) == 1
 
 
 def test_the_cli_says_a_warning_in_one_line(capsys):

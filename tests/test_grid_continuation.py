@@ -180,6 +180,7 @@ def test_plain_newton_that_is_converging_when_its_allowance_ends_finishes():
     assert len(m.history) == m.iterations + 1 and m.iterations > 12
     h = m.history
     assert all(h[k + 1] < 0.5 * h[k] for k in range(11, len(h) - 1))
-    # no grid inserted below it: the grid before is one of nested iteration's own (41 x 40.5 cells
-    # halved) or one inserted below that, never one between it and the finest
+    # no grid inserted right below it: the grids before are nested iteration's 42 x 41 (81 x 80
+    # cells halved) and the ones inserted between that and the finest, 59 x 58 (about the geometric
+    # mean of the cells) and 50 x 49; before, a 70 x 69 grid went between 59 x 58 and the finest
     assert all(level.nodes[0] < 60 for level in m.levels[:-1])
