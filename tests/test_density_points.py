@@ -188,3 +188,23 @@ def test_node_values_that_crawl_give_way_to_the_means_at_once():
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     assert m.levels[-1].density_points > 1 and m.levels[-1].continuation_steps == 0
+
+
+def test_node_values_after_a_grid_that_needed_the_means_fall_back_to_them_at_once():
+    # Reliability campaign case 502: a ring of height 409 about a cell wide on a 1.14 x 4.4 box,
+    # 19 x 29 nodes. The 10 x 15 grid below it converges only with the means (continuation in the
+    # strength). The 14 x 21 grid's start, that grid's adapted mesh, was predicted resolved, so
+    # auto sampling took node values; they failed after one step, a 12 x 18 grid was inserted, and
+    # it and every grid after it redid continuation with the means (70-75 Newton steps each, 70 on
+    # the finest). Node values that fail after a grid that needed the means now give way to the
+    # means from the same start, before a grid is inserted: the 14 x 21 grid converges in 6 steps,
+    # the finest in 11 (measured), no grid inserted and no continuation above the coarsest.
+    rho = D.ring(409.485, 87.9875, 0.145102, centre=(-0.748424, 1.23969))
+    domain = ((-1.3348375259279641, -0.19487268516363532), (0.07268560536059177, 4.476134413161281))
+    m = otmesh.solve(rho, n=(19, 29), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.iterations < 30
+    coarsest, *finer = m.levels
+    assert coarsest.density_points > 1 and coarsest.continuation_steps > 0
+    assert [tuple(level.nodes) for level in finer] == [(14, 21), (19, 29)]
+    assert all(level.density_points > 1 and level.continuation_steps == 0 for level in finer)

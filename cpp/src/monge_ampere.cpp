@@ -726,6 +726,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     };
     Vector change;                    // the last grid's phi minus its start (warm nested iteration)
     double predicted_gap = INFINITY;  // auto sampling: the gap this grid is expected to have
+    int coarser_points = 1;           // how the last grid that converged sampled rho at its end
     MongeAmpereResult<D> res;
     res.grid = grid;
     Vector phi;
@@ -951,8 +952,19 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, crawl);
             rep.newton_iterations += o.iterations;
             o = finish(o, hist, trial, crawl);
-            if (trial && o.status != SolveStatus::Converged && rep.newton_iterations < budget) {
-                // node values left Newton's fast regime: the means, as if chosen up front
+            // node values on a grid whose coarser neighbour converged only with the means (its
+            // gap, measured on a mesh whose nodes straddled a sub-cell feature, predicted them
+            // resolved) get the means from the same start when they fail, before a grid is
+            // inserted: campaign case 348 (a bump of height 160 a third of a cell wide on a
+            // 5.38 x 0.286 box): the 54 x 70 grid's node values failed after 4 steps from the
+            // 39 x 50 grid's mesh, and every grid after it (an inserted one, then 54 x 70, 64 x
+            // 83, 76 x 99) redid continuation in the strength with the means, 68-125 steps each;
+            // with the means from that start, 9 steps, and 11 on the finest grid (measured)
+            const bool means_after_means = auto_points && !trial && coarser_points > 1 && solver.points() == 1 &&
+                                           o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated;
+            if ((means_after_means || (trial && o.status != SolveStatus::Converged)) &&
+                rep.newton_iterations < budget) {
+                // node values left Newton's fast regime (or failed): the means, as if chosen up front
                 solver.set_points(means(phi_start));
                 phi = phi_start;
                 s = s_start;
@@ -1199,6 +1211,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         }
         res.levels.push_back(rep);
         have_guess = true;
+        coarser_points = rep.density_points;
         if (!is_inserted[std::size_t(l)]) inserted = 0;
         if (finest) {
             res.status = o.status;

@@ -311,7 +311,9 @@ def solve(
         identity whose mesh does not resolve rho (mean and node value more than 5% apart
         somewhere); on a grid started from a coarser grid's mesh, node values for as long as
         Newton converges fast with them (and where the coarser grid predicts them resolved),
-        else the mean; the other sampling if Newton with the first fails. The mean takes 3, 5,
+        else the mean; the other sampling if Newton with the first fails (node values that
+        fail after a coarser grid that needed the mean give way to it at once, before a grid
+        is inserted). The mean takes 3, 5,
         ... up to 15 points per axis, the first whose mean is within 5% of the next one's on
         the grid's start mesh (at most 2^22 samples over the grid);
         ``report.levels[i].density_points`` says which each grid used. Fix it for a

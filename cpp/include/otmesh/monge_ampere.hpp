@@ -53,7 +53,9 @@ struct NewtonOptions {
                                         ///< more than 5% apart somewhere); on a grid started from a
                                         ///< coarser one, node values while Newton converges fast
                                         ///< with them, else the mean; the other sampling if plain
-                                        ///< Newton with the first fails. The mean takes 3, 5, ...
+                                        ///< Newton with the first fails (after a coarser grid that
+                                        ///< needed the mean, before a grid is inserted). The mean
+                                        ///< takes 3, 5, ...
                                         ///< (up to 15) points per axis, the first within 5% of the
                                         ///< next on the start's mesh, at most 2^22 samples a grid.
     int max_continuation_steps = 200;   ///< continuation steps in t before giving up.
