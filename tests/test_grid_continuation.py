@@ -135,8 +135,9 @@ def test_a_grid_below_a_single_grid_is_solved_where_newton_from_the_identity_fai
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     # the finest grid's plain Newton crawls at once (its steps count), and a 9 x 14 grid (half the
     # cells per axis, nested iteration's ratio) is solved first, by continuation in the strength;
-    # the finest grid is reached from it (through grids inserted between) without continuation:
-    # 16 Newton steps on it (measured)
+    # the finest grid is reached from it without continuation: 13 Newton steps on it (measured;
+    # 16 through three inserted grids before node values that fail after a grid that needed the
+    # means gave way to them at once)
     assert tuple(m.levels[0].nodes) == (9, 14) and m.levels[0].converged
     assert tuple(m.levels[-1].nodes) == (17, 26) and m.levels[-1].continuation_steps == 0
     assert m.iterations < 20 and m.iterations == m.levels[-1].newton_iterations
@@ -184,3 +185,24 @@ def test_plain_newton_that_is_converging_when_its_allowance_ends_finishes():
     # cells halved) and the ones inserted between that and the finest, 59 x 58 (about the geometric
     # mean of the cells) and 50 x 49; before, a 70 x 69 grid went between 59 x 58 and the finest
     assert all(level.nodes[0] < 60 for level in m.levels[:-1])
+
+
+def test_a_grid_below_the_finest_whose_continuation_falls_short_gets_a_grid_between():
+    # Reliability campaign case 403: a periodic shock of height 172 on a 0.146 x 3.27 box (cells
+    # of aspect 9), 35 x 88 nodes. The 18 x 23 and 18 x 45 grids below the finest stop short of
+    # t = 1 (their steps in t halve without end: the path of their discrete solutions turns), and
+    # the finest grid used to follow the 18 x 45 grid's path and go on alone: 32 Newton steps of
+    # continuation on the finest grid. A grid between the two now follows that path instead (at
+    # about half the cost a step), and the finest grid's plain Newton starts from its solution:
+    # 7 finest-grid steps (measured), no continuation there.
+    domain = ((0.29335099236167084, 0.4398165886525298), (-0.478491348500381, 2.786770086553992))
+    period = (domain[0][1] - domain[0][0], domain[1][1] - domain[1][0])
+    rho = otmesh.densities.linear_shock(171.861, 76.4933, (-1, -2), period=period)
+    m = otmesh.solve(rho, n=(35, 88), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.iterations < 30
+    *below, failed, between, finest = m.levels
+    assert failed.skipped and not failed.converged and failed.continuation_steps > 0
+    assert tuple(between.nodes) == (25, 63)  # the geometric mean of the two grids' cells per axis
+    assert between.converged and between.continuation_steps > 0
+    assert finest.continuation_steps == 0 and finest.newton_iterations == m.iterations

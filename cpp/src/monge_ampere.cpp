@@ -1207,6 +1207,19 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             have_guess = false;
             predicted_gap = INFINITY;
             res.levels.push_back(rep);
+            // below the finest grid, a grid between the two follows this one's path instead of
+            // the finest grid, which then starts from that grid's solution: the path's steps at
+            // about half the cost, and the finest grid's Newton from an adapted start (campaign
+            // case 969, a ring of height 55 on a 7.4 x 0.193 box: the 37 x 40 grid's continuation
+            // stops at t = 0.9988, where its steps halve without end; the 72 x 78 grid followed
+            // it and went on alone, 60 Newton steps; now a 52 x 56 grid does that in 84, a 61 x 66
+            // grid is inserted after it as usual (8 steps), and the finest converges in 14.
+            // Campaign: the same 993 of 1000, cases with 30 or more finest-grid steps 5 -> 0,
+            // its wall time unchanged)
+            if (l + 2 == nl && !warm_start.phi && !path.empty() && inserted < kMaxInsertedGrids) {
+                pending = between_grids(g, grids[std::size_t(l + 1)]);
+                if (pending) ++inserted;
+            }
             continue;
         }
         res.levels.push_back(rep);

@@ -282,7 +282,9 @@ def solve(
     coarsest : int
         Nested iteration does not coarsen an axis below this many cells (16). Where Newton on a
         grid cannot start from the coarser grid's solution (a feature the coarser grid does not
-        resolve), a grid between the two is solved first (``report.levels`` lists it).
+        resolve), a grid between the two is solved first (``report.levels`` lists it); so it is
+        after the grid below the finest one if that grid's continuation falls short of full
+        strength (the grid between follows its path, the finest grid starts from its solution).
     nested_ratio : float, optional
         Cells of a grid over cells of the next coarser one in nested iteration. By default
         2^(2/d), so that each coarser grid has a quarter of the nodes: 2 in 2-D (every other
