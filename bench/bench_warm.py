@@ -13,9 +13,10 @@ cold meshes, and how many warm calls fell back to the cold solve.
 
 ``--oracle`` asks how good a warm start would have to be. It solves steps 0 to 3 (rtol 1e-13),
 takes the solver's predictor for step 3 (phi extrapolated through steps 0-2) and its error
-e = predictor - phi_3, and solves step 3 on the finest grid alone (node values, as the warm
-solve samples rho there) from phi_3 + eps e for eps = 1, 0.1, ..., 1e-5: a start eps times as
-far from the solution as the predictor's, with the same shape of error. Prints each start's
+e = predictor - phi_3, and solves step 3 on the finest grid alone (rho sampled as the cold
+solve's finest grid did, as the warm solve samples it there) from phi_3 + eps e for eps = 1,
+0.1, ..., 1e-5: a start eps times as far from the solution as the predictor's, with the same
+shape of error. Prints each start's
 max|F|, its Newton steps and FGMRES iterations, and its time against the cold solve's (medians
 of --repeat calls, alternating).
 """
@@ -85,10 +86,13 @@ def main(argv=None) -> None:
 
 def oracle(a, box, rho) -> None:
     """Solves of step 3 from starts between the predictor's and the solution (see the module doc)."""
-    exact = [otmesh.solve(rho(k), n=a.n, domain=box, rtol=1e-13).phi for k in range(4)]
+    solved = [otmesh.solve(rho(k), n=a.n, domain=box, rtol=1e-13) for k in range(4)]
+    exact = [m.phi for m in solved]
     predictor = 3.0 * exact[2] - 3.0 * exact[1] + exact[0]  # MongeAmpereSolver's, through three solves
     error = predictor - exact[3]
-    alone = otmesh.MongeAmpereSolver(n=a.n, domain=box, nested=False, density_points=1)
+    # rho sampled on the finest grid as the cold solve did (the warm solve keeps that sampling)
+    points = solved[3].report.density_points
+    alone = otmesh.MongeAmpereSolver(n=a.n, domain=box, nested=False, density_points=points)
     otmesh.solve(rho(3), n=a.n, domain=box)  # both paths warmed up (memory cache)
     print(
         f"# otmesh {otmesh.__version__}: a moving {a.density}, n = {a.n}^{a.dim}, shift {a.shift} per step; "
