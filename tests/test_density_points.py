@@ -208,3 +208,27 @@ def test_node_values_after_a_grid_that_needed_the_means_fall_back_to_them_at_onc
     assert coarsest.density_points > 1 and coarsest.continuation_steps > 0
     assert [tuple(level.nodes) for level in finer] == [(14, 21), (19, 29)]
     assert all(level.density_points > 1 and level.continuation_steps == 0 for level in finer)
+
+
+def test_newton_that_converges_only_linearly_ends_after_three_full_steps():
+    # Reliability campaign seed 7, case 337: a sinusoid of height 172 on a 5.19 x 4.81 box,
+    # periodic in y though it jumps by 70 across the seam there (PeriodicityWarning), 124 x 93
+    # nodes. Its means, whose quadrature points jump rho as they cross the seam, took full Newton
+    # steps at max|F| 0.0216, 0.0191, 0.0189, 0.019, 0.0189 and then halved ones to 0.006 on the
+    # finest grid, 15 steps before a grid was inserted below it and 12 after: 39 finest-grid
+    # steps. Three full steps in a row below max|F| 0.1 that halve neither max|F| nor ||F||_2
+    # now end Newton there (kSlowSteps): 26 (measured), the same grids inserted.
+    rho = D.sinusoid(
+        171.806973169855,
+        0.6603897786731181,
+        0.962436342721054,
+        period=5.193624068792737,
+        shift=1.7379678050543075,
+        y0=1.9649697196073448,
+    )
+    domain = ((1.7379678050543075, 6.931591873847044), (-0.4411211371952901, 4.371060576409979))
+    with pytest.warns(otmesh.errors.PeriodicityWarning):
+        m = otmesh.solve(rho, n=(124, 93), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.iterations < 30
+    assert m.levels[-1].continuation_steps == 0

@@ -190,6 +190,19 @@ constexpr double kCrawlingStep = 0.25;
 constexpr double kStalledStep = 1.0 / 32.0;
 constexpr int kStalledSteps = 3;
 
+/// Newton ends after kSlowSteps full steps in a row, each from max |F| below kSlowBelow, that
+/// halve neither max |F| nor ||F||_2: where the residual is smooth, full steps there converge
+/// quadratically; linear convergence means the residual is not smooth in the mesh (rho sampled
+/// across a discontinuity: the means' quadrature points jump it as they cross). Reliability
+/// campaign seed 7, case 337 (a sinusoid of height 172 jumping by 70 across its periodic
+/// seam, 124 x 93 nodes): the means on its finest grid took full steps at max|F| 0.0216,
+/// 0.0191, 0.0189, 0.019, 0.0189, then halved steps down to 0.006, 15 steps before a grid was
+/// inserted below, and 12 such steps again after it: 39 finest-grid steps; ended at the third
+/// such step, 26 (the grid between is inserted as before). Campaigns seed 0 and 7: the same
+/// cases converge.
+constexpr int kSlowSteps = 3;
+constexpr double kSlowBelow = 0.1;
+
 /// The share of max_iterations an inserted grid may use (measured on the
 /// reliability campaign: the same 956 of 1000 converge with 0.75 as with 1, the cases needing 30
 /// or more finest-grid steps 15 -> 14, the most 199 -> 174, the ten slowest 4-19 s -> 2.6-16 s:
@@ -327,6 +340,7 @@ public:
         Vector trial_phi(n), delta(n);
         double fprev = INFINITY;
         int stalled = 0;  // consecutive steps the decrease test cut below kStalledStep
+        int slow = 0;     // consecutive full steps that halved neither norm below kSlowBelow
         for (int it = 0;; ++it) {
             const double fmax = max_abs(st_.F), f2 = norm2(st_.F);
             out.residual = fmax;
@@ -441,6 +455,11 @@ public:
                 return stop(fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed);
             out.contracting = alpha == 1.0 && (fnew < 0.5 * fmax || norm2(st_.F) < 0.5 * f2);
             out.full = alpha == 1.0;
+            // full steps that neither halve max |F| nor ||F||_2 where Newton on a smooth residual
+            // would converge quadratically: linear convergence, not a start too far away
+            slow = out.full && !out.contracting && fmax < kSlowBelow ? slow + 1 : 0;
+            if (slow >= kSlowSteps && fnew > tol)
+                return stop(fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed);
             if (((fast_only && !out.contracting) || (stop_crawling && alpha < kCrawlingStep)) && fnew > tol)
                 return stop(SolveStatus::MaxIterations);
             fprev = fmax;
