@@ -206,3 +206,29 @@ def test_a_grid_below_the_finest_whose_continuation_falls_short_gets_a_grid_betw
     assert tuple(between.nodes) == (25, 63)  # the geometric mean of the two grids' cells per axis
     assert between.converged and between.continuation_steps > 0
     assert finest.continuation_steps == 0 and finest.newton_iterations == m.iterations
+
+
+def test_the_finest_grid_strides_along_a_coarser_path_where_its_steps_are_cheap():
+    # Reliability campaign seed 3, case 351: a sinusoid of height 164 on a 0.286 x 0.239 torus,
+    # 58 x 34 nodes (not quite periodic in y: PeriodicityWarning). Every coarser grid's
+    # continuation falls short near t = 0.987, and the finest grid followed the 49 x 29 grid's
+    # path point by point: 23 continuation steps of 1-3 Newton steps each, 47 finest-grid steps.
+    # A step along the path that takes at most 4 Newton steps now doubles the points of the path
+    # the next one covers: 14 finest-grid steps (measured).
+    rho = otmesh.densities.sinusoid(
+        163.97122799385784,
+        62.9177494545069,
+        0.047837195889864126,
+        period=0.28575293753402536,
+        shift=-1.314728750985537,
+        y0=-1.6719200975653137,
+    )
+    domain = ((-1.314728750985537, -1.0289758134515117), (-1.791513087289974, -1.5523271078406535))
+    with pytest.warns(otmesh.errors.PeriodicityWarning):
+        m = otmesh.solve(rho, n=(58, 34), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    *coarser, finest = m.levels
+    # the path it follows: every coarser grid fell short of full strength
+    assert coarser and not any(level.converged for level in coarser)
+    # fewer continuation steps than the 23 points of the path it follows, and under 30 in all
+    assert finest.continuation_steps < 15 and m.iterations < 30

@@ -1067,13 +1067,22 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // steps, damped where they would fold the mesh, converge as soon as they are full
             // ones (measured on the reliability campaign: 980 -> 983 converged, 720 among them)
             solver.set_upwind_far(false);
-            std::size_t next = 0;  // the coarser path's point to step to
+            // on the coarser grid's path, a step that took at most 4 Newton steps doubles the
+            // number of its points the next step covers (predicted by the coarser grid's
+            // increment over them), and a failed step that covered several is retried from the
+            // same point over half as many: campaign seed 3, case 351 (a sinusoid on a 58 x 34
+            // torus, whose every coarser grid's continuation falls short near t = 0.987): its
+            // finest grid stepped through all 23 points of the 49 x 29 grid's path, 1-3 Newton
+            // steps each, 47 finest-grid steps in all; 14 with the stride (measured)
+            std::size_t next = 0;    // the coarser path's point to step to
+            std::size_t stride = 1;  // the path's points the next step covers
             typename LevelSolver<D>::Outcome last;
             while (t < 1.0) {
                 const int left = budget - rep.newton_iterations;
                 if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
                 if (on_path && next >= path.size()) on_path = false;
-                const double tn = on_path ? path[next].t : std::min(1.0, t + dt);
+                const std::size_t target = on_path ? std::min(path.size() - 1, next + stride - 1) : 0;
+                const double tn = on_path ? path[target].t : std::min(1.0, t + dt);
                 save = cphi;
                 save_s = cs;
                 // on the coarser grid's path: its step from t to tn, interpolated, predicts this
@@ -1082,8 +1091,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 // point if it fails)
                 const bool predicted = !on_path && predict && prev_t >= 0.0;
                 if (on_path) {
-                    Vector inc = path[next].phi;
-                    double ds = path[next].s;
+                    Vector inc = path[target].phi;
+                    double ds = path[target].s;
                     if (next > 0) {
                         for (std::size_t k = 0; k < inc.size(); ++k) inc[k] -= path[next - 1].phi[k];
                         ds -= path[next - 1].s;
@@ -1126,7 +1135,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     prev_t = t;
                     if (on_path) {
                         dt = tn - t;
-                        ++next;
+                        next = target + 1;
+                        if (step_iterations <= 4) stride *= 2;
                     }
                     t = tn;
                     ++steps;
@@ -1137,7 +1147,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 } else {
                     cphi = save;
                     cs = save_s;
-                    if (on_path) {
+                    if (on_path && target > next) {
+                        stride = (target - next + 1) / 2;
+                    } else if (on_path) {
                         // off the path: the same step once more from the last point, then as usual
                         on_path = false;
                         dt = tn - t;
