@@ -152,7 +152,10 @@ def main(argv=None):
             counts[status] += 1
         steps = m.iterations if m is not None else -1
         residual = m.residual if m is not None else float("nan")
-        rows.append((seconds, residual, steps, status, i, desc))
+        # how far the discrete mass is from the quadrature of rho over the mesh's cells: large
+        # where the grid's samples of rho miss (or overweight) a feature narrower than the cells
+        mass = abs(m.theta_h / m.theta - 1.0) if m is not None and bad is None else float("nan")
+        rows.append((seconds, residual, steps, status, i, desc, mass))
     total = len(rows)
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "
@@ -167,6 +170,11 @@ def main(argv=None):
             f"finest-grid Newton steps of converged cases: median {np.median([r[2] for r in conv]):.0f}, "
             f"max {max(r[2] for r in conv)}; {sum(r[2] >= 30 for r in conv)} took 30 or more "
             f"({' '.join(str(r[4]) for r in conv if r[2] >= 30)})"
+        )
+        off = [r for r in conv if r[6] > 0.05]
+        print(
+            f"converged cases whose theta_h is more than 5% from the quadrature of rho over their mesh: "
+            f"{len(off)} ({' '.join(f'{r[4]}:{r[6]:.2g}' for r in sorted(off, key=lambda r: -r[6]))})"
         )
     print("worst residuals:")
     for r in sorted(rows, key=lambda r: -(r[1] if math.isfinite(r[1]) else 1e300))[:5]:

@@ -232,3 +232,42 @@ def test_newton_that_converges_only_linearly_ends_after_three_full_steps():
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     assert m.levels[-1].continuation_steps == 0
+
+
+def test_the_grid_below_a_solves_only_grid_tests_its_own_sampling():
+    # Reliability campaign case 110: a ring of height 417, half a cell across and a 23rd of a cell
+    # wide along x, on a 6.33 x 0.319 box, 22 x 29 nodes (a solve's only grid: the 12 x 15 grid
+    # below it is solved first when Newton from the identity fails). The grid below inherited the
+    # finest grid's prediction of its own next grid (none: no gap), so it sampled rho at its nodes
+    # untested; they and then the finest grid's node values converged (16 steps) to a mesh that
+    # does not see the ring: theta_h 57% below the mean of rho over the mesh (measured). The grid
+    # below now tests its gap like any first grid: the means on every grid, theta_h within 6.2%
+    # of it (measured; the finest grid's 13-point means still alias the ring a little), after
+    # continuation on every grid (181 finest-grid steps: see the README's slow cases).
+    rho = D.ring(417.24, 520.924, 0.0740434, centre=(6.52171, -1.55343))
+    domain = ((1.973712878326277, 8.29958767666997), (-1.8486052343485055, -1.5300122490661199))
+    m = otmesh.solve(rho, n=(22, 29), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert all(level.density_points > 1 for level in m.levels if level.converged)
+    assert abs(m.theta_h / m.theta - 1.0) < 0.1  # (0.062 measured, 0.57 before)
+
+
+def test_node_values_that_miss_rhos_mass_on_a_coarse_grid_give_way_to_the_means():
+    # The FEM user: the L2 monitor of u = tanh(200 (r^2 - 0.09)) on [-1, 1]^2 at N = 17, a
+    # layer a fifteenth of a cell wide. On the 9 x 9 grid below the only grid the means fail in
+    # plain Newton and node values converge, but on their own mesh they weigh rho's mass 0.66
+    # (|log| of the ratio) below the means: the layer lies between the nodes (densities that jump
+    # across a periodic seam, whose node values carry the chain, measured 0.016-0.058; kMassGap
+    # 0.2). Kept, they started 12 x 12 and 14 x 14 grids that converged at the nodes too, and the
+    # finest grid ran continuation in the strength: 51 steps. Now the 9 x 9 grid continues with
+    # the means (it falls short and is dropped), the 12 x 12 grid follows its path with the means,
+    # and the finest grid converges from its solution in 17 steps (measured).
+    box = ((-1.0, 1.0), (-1.0, 1.0))
+    rho = otmesh.monitors.interpolation_error(lambda x, y: np.tanh(200 * (x**2 + y**2 - 0.09)), "L2", domain=box)
+    m = otmesh.solve(rho, n=17, domain=box)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    below, *rest = m.levels
+    assert tuple(below.nodes) == (9, 9) and not below.converged
+    assert all(level.density_points > 1 for level in rest)
+    assert m.iterations < 30
+    assert m.levels[-1].continuation_steps == 0

@@ -1,6 +1,8 @@
 """Continuation in the density's strength (rho^t, t from 0 to 1): its step control (issue 10:
 better continuation paths, a globalisation that does not waste its Newton steps)."""
 
+import pytest
+
 import otmesh
 from otmesh import densities as D
 
@@ -31,17 +33,18 @@ def test_continuation_halves_the_step_that_failed():
 
 
 def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
-    # Reliability campaign case 220: a front of height 299 on a 0.11 x 2.70 box, 72 x 115 nodes.
-    # Between the 19 x 30 and 37 x 58 grids two grids are inserted; the first, 22 x 35, needs 190
-    # Newton steps of continuation (9 steps). With max_iterations = 60 it gets 180 (3/4 of 4 x 60:
-    # an inserted grid with 4 or more times fewer nodes than the finest) and falls short of t = 1.
-    # The 26 x 42 grid after it starts from the identity: it used to continue from t = 0 on its
-    # own path (with the default budget then, it ran out, and so did every grid after it). It now
-    # steps through the failed grid's path as far as that went and on from there: it converges,
-    # and the finer grids from its solution (7 finest-grid steps, measured).
-    rho = D.front(298.884, 164.759, normal=(0.2179172326535338, 0.9759672534017858), offset=-0.683381)
-    domain = ((-1.192646043560874, -1.0826297020410163), (-0.6707039136287016, 2.0265451595263126))
-    m = otmesh.solve(rho, n=(72, 115), domain=domain, max_iterations=60)
+    # Reliability campaign case 269: a bump of height 370 on a 0.772 x 5.57 box, 96 x 122 nodes.
+    # The 25 x 32 grid's continuation falls short of t = 1 (286 Newton steps, 14 continuation
+    # steps: it is the grid after three inserted ones, with 4 x 200 steps of budget). The 49 x 62
+    # grid after it starts from the identity: it used to continue from t = 0 on its own path; it
+    # now steps through the failed grid's path as far as that went and on from there, and
+    # converges (177 steps, 13 continuation steps, measured), and the finer grids from its
+    # solution (9 finest-grid steps). (Campaign case 220, this test's case before, no longer has
+    # a grid that falls short: its coarsest grid's node values, which miss the front's mass,
+    # give way to continuation with the means there, kMassGap.)
+    rho = D.ring(370.216, 1570.32, 0.0, centre=(2.40769, 6.64907))
+    domain = ((1.708987747328683, 2.4813550608090127), (1.4263654316295757, 6.99162897314711))
+    m = otmesh.solve(rho, n=(96, 122), domain=domain)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     # a grid whose continuation fell short, then one that continued along its path and converged
@@ -52,9 +55,11 @@ def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     ]
     assert len(pairs) == 1
     (failed, follower) = pairs[0]
-    assert tuple(follower.nodes) == (26, 42)
-    # the path saved it Newton steps: the same grid's own continuation from the identity takes
-    # more (186 against 145, measured)
-    alone = otmesh.solve(rho, n=(26, 42), domain=domain, nested=False)
+    assert tuple(follower.nodes) == (49, 62)
+    # the path saved it Newton steps: the same grid's own continuation from the identity does not
+    # reach t = 1 within the finest grid's 200 steps (measured: 11 continuation steps)
+    with pytest.raises(otmesh.ConvergenceError) as info:
+        otmesh.solve(rho, n=(49, 62), domain=domain, nested=False)
+    alone = info.value.result
     assert alone.levels[-1].continuation_steps > 0
     assert follower.newton_iterations < alone.iterations

@@ -138,6 +138,14 @@ constexpr double kMaxDensitySamples = 4194304.0;  // 2^22
 /// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
 /// within a cell, the point values no longer stand for it).
 constexpr double kResolvedGap = 0.05;
+/// Node values that converge on a coarse grid after the means failed there are that grid's
+/// solution only if they weigh rho's mass on their own mesh as the means do: within kMassGap
+/// (|log| of the ratio of the two masses; 0.2: a fifth of the mass). Measured: a feature lying
+/// between the nodes (the FEM user's L2 monitor at K = 200 on the 9 x 9 grid below
+/// N = 17: 0.66; campaign case 110, a ring of height 417 half a cell wide on a 12 x 15 grid: 0.91)
+/// against densities that jump across a periodic seam, whose node values converge where the
+/// means cannot and carry the chain (campaign cases 199, 415, 731: 0.016-0.058).
+constexpr double kMassGap = 0.2;
 /// On a grid started from a coarser grid's adapted mesh that may not resolve rho (the coarser
 /// grid's gap, times (h / h_coarse)^2, above kResolvedGap), auto sampling first tries node values
 /// for as long as Newton is in its fast regime (every step a full one that halves max |F| or
@@ -550,6 +558,28 @@ public:
         return gap;
     }
 
+    /// How far the mass of rho on phi's mesh sampled at the nodes is from its mass by the means
+    /// at points^D points of each dual cell: |log(sum w rho det / sum w mean det)| (inf if phi's
+    /// mesh is not admissible). Evaluates into the trial state only.
+    double mass_gap(const Vector& phi, int points) {
+        const int keep = disc_.points();
+        double mass[2] = {0.0, 0.0};
+        bool ok = true;
+        for (int k = 0; k < 2 && ok; ++k) {
+            disc_.set_points(k == 0 ? 1 : points);
+            disc_.evaluate(phi.data(), false, trial_);
+            ok = trial_.admissible;
+            if (ok) {
+                const double* r = trial_.rho.data();
+                const double* d = trial_.det.data();
+                const double* w = w_.data();
+                mass[k] = blocked_sum(g_.size(), [&](std::size_t q) { return w[q] * r[q] * d[q]; });
+            }
+        }
+        disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
+        return ok ? std::abs(std::log(mass[0] / mass[1])) : INFINITY;
+    }
+
     /// The points per axis of rho's means over the dual cells of phi's mesh: from `first` up by
     /// 2, the first whose means are within `gap` (max |log ratio|) of the next one's, at most
     /// `most`. Each mean is evaluated once; into the trial state only.
@@ -794,6 +824,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             std::max(1, int(work * (is_inserted[std::size_t(l)] ? kInsertedShare : 1.0) * double(opt.max_iterations)));
         Vector* hist = finest ? &res.history : nullptr;
         typename LevelSolver<D>::Outcome o;
+        bool unrepresented = false;  // node values converged on a mesh where they miss rho's mass
         std::vector<PathPoint> this_path;
         // (after a coarser grid whose continuation fell short of t = 1 this grid starts from the
         // identity, and its continuation follows that grid's path as far as it went)
@@ -1039,11 +1070,25 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 rep.newton_iterations += o.iterations;
                 o = finish(o, hist, false, quit);
             }
+            // node values that converge on a coarse grid after the means failed, on a mesh where
+            // they miss (or overweight) the mass of rho by more than kMassGap, solved another
+            // problem than rho's: the feature lies between the nodes, and the next grid would start
+            // from a map that does not see it. Continuation with the means instead (see kMassGap)
+            if (auto_points && !finest && resampled && solver.points() == 1 && o.status == SolveStatus::Converged &&
+                rep.newton_iterations < budget && solver.mass_gap(phi, means_points) > kMassGap) {
+                unrepresented = true;
+                o.status = SolveStatus::MaxIterations;
+            }
             if (below && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 carried = rep.newton_iterations;  // (below: this is the finest grid)
                 grids.insert(grids.begin(), *below);
                 is_inserted.insert(is_inserted.begin(), true);
                 nl = int(grids.size());
+                // (the finest grid predicted no gap for a next grid: the grid below is tested.
+                // Carried over, it sampled rho at the nodes untested: campaign case 110, a ring of
+                // height 417 half a cell wide on a 22 x 29 grid, converged in 16 steps to a mesh
+                // whose theta_h was 57% below the mean of rho, the ring between the nodes)
+                predicted_gap = INFINITY;
                 l = -1;
                 continue;
             }
@@ -1166,7 +1211,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
             solver.set_upwind_far(true);
             rep.continuation_steps = steps;
-            if (reached && !(last.residual > o.residual)) {
+            if (reached && (unrepresented || !(last.residual > o.residual))) {
                 phi = cphi;
                 s = cs;
                 base.clear();
