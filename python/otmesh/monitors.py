@@ -555,9 +555,9 @@ def arc_length(
         narrower than the cells does not leave the Monge-Ampere equation without a reachable
         discrete solution. Measured for u = tanh(K (r^2 - 0.09)) on [-1, 1]^2, K = 100 and 200,
         N = 17, 33, 65, the arc-length (alpha 1) and L2 interpolation-error monitors sampled at
-        1025^2: without it the 12 solves converge in 7-51 finest-grid Newton steps, 0.02-2.8 s
+        1025^2: without it the 12 solves converge in 7-17 finest-grid Newton steps, 0.02-0.6 s
         (every one failed before the solver's budget and sampling changes of issue 10), with it
-        in 5-7 steps, 0.01-0.1 s.
+        in 5-7 steps, 0.01-0.05 s.
 
     Returns
     -------
