@@ -1073,9 +1073,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // node values that converge on a coarse grid after the means failed, on a mesh where
             // they miss (or overweight) the mass of rho by more than kMassGap, solved another
             // problem than rho's: the feature lies between the nodes, and the next grid would start
-            // from a map that does not see it. Continuation with the means instead (see kMassGap)
+            // from a map that does not see it. Continuation with the means instead (see kMassGap;
+            // means() rather than means_points: a warm start's sampling may have been the means)
             if (auto_points && !finest && resampled && solver.points() == 1 && o.status == SolveStatus::Converged &&
-                rep.newton_iterations < budget && solver.mass_gap(phi, means_points) > kMassGap) {
+                rep.newton_iterations < budget && solver.mass_gap(phi, means(phi_start)) > kMassGap) {
                 unrepresented = true;
                 o.status = SolveStatus::MaxIterations;
             }
