@@ -154,8 +154,8 @@ def main(argv=None):
         residual = m.residual if m is not None else float("nan")
         # how far the discrete mass is from the quadrature of rho over the mesh's cells: large
         # where the grid's samples of rho miss (or overweight) a feature narrower than the cells
-        mass = abs(m.theta_h / m.theta - 1.0) if m is not None and bad is None else float("nan")
-        rows.append((seconds, residual, steps, status, i, desc, mass))
+        theta_off = abs(m.theta_h / m.theta - 1.0) if m is not None and bad is None else float("nan")
+        rows.append((seconds, residual, steps, status, i, desc, theta_off))
     total = len(rows)
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "

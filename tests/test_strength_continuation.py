@@ -34,8 +34,8 @@ def test_continuation_halves_the_step_that_failed():
 
 def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     # Reliability campaign case 269: a bump of height 370 on a 0.772 x 5.57 box, 96 x 122 nodes.
-    # The 25 x 32 grid's continuation falls short of t = 1 (286 Newton steps, 14 continuation
-    # steps: it is the grid after three inserted ones, with 4 x 200 steps of budget). The 49 x 62
+    # The 25 x 32 grid (after three grids inserted below it) runs continuation and falls short of
+    # t = 1 (286 Newton steps, 14 continuation steps, measured). The 49 x 62
     # grid after it starts from the identity: it used to continue from t = 0 on its own path; it
     # now steps through the failed grid's path as far as that went and on from there, and
     # converges (177 steps, 13 continuation steps, measured), and the finer grids from its

@@ -537,47 +537,36 @@ public:
     int points() const { return disc_.points(); }
 
     /// How far rho's means over the dual cells of phi's mesh (at points^D points) are from its
-    /// values at the nodes: max |log(mean / value)| (inf if phi's mesh is not admissible).
+    /// values at the nodes (both inf if phi's mesh is not admissible).
+    struct SamplingGap {
+        double node = INFINITY;  ///< max over the nodes of |log(mean / value)|.
+        double mass = INFINITY;  ///< |log| of the ratio of the masses, sum w rho det, by the two.
+    };
     /// Evaluates into the trial state only.
-    double resolution_gap(const Vector& phi, int points) {
+    SamplingGap sampling_gap(const Vector& phi, int points) {
         const int keep = disc_.points();
+        SamplingGap gap;
         disc_.set_points(1);
         disc_.evaluate(phi.data(), false, trial_);
-        double gap = INFINITY;
         if (trial_.admissible) {
             const Vector nodes = trial_.rho;
+            const double* d = trial_.det.data();
+            const double* w = w_.data();
+            const double node_mass = blocked_sum(g_.size(), [&](std::size_t q) { return w[q] * nodes[q] * d[q]; });
             disc_.set_points(points);
             disc_.evaluate(phi.data(), false, trial_);
             if (trial_.admissible) {
-                gap = 0.0;
+                gap.node = 0.0;
                 for (std::size_t k = 0; k < nodes.size(); ++k)
-                    gap = std::max(gap, std::abs(std::log(trial_.rho[k] / nodes[k])));
+                    gap.node = std::max(gap.node, std::abs(std::log(trial_.rho[k] / nodes[k])));
+                const double* r = trial_.rho.data();
+                d = trial_.det.data();
+                gap.mass = std::abs(
+                    std::log(node_mass / blocked_sum(g_.size(), [&](std::size_t q) { return w[q] * r[q] * d[q]; })));
             }
         }
         disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
         return gap;
-    }
-
-    /// How far the mass of rho on phi's mesh sampled at the nodes is from its mass by the means
-    /// at points^D points of each dual cell: |log(sum w rho det / sum w mean det)| (inf if phi's
-    /// mesh is not admissible). Evaluates into the trial state only.
-    double mass_gap(const Vector& phi, int points) {
-        const int keep = disc_.points();
-        double mass[2] = {0.0, 0.0};
-        bool ok = true;
-        for (int k = 0; k < 2 && ok; ++k) {
-            disc_.set_points(k == 0 ? 1 : points);
-            disc_.evaluate(phi.data(), false, trial_);
-            ok = trial_.admissible;
-            if (ok) {
-                const double* r = trial_.rho.data();
-                const double* d = trial_.det.data();
-                const double* w = w_.data();
-                mass[k] = blocked_sum(g_.size(), [&](std::size_t q) { return w[q] * r[q] * d[q]; });
-            }
-        }
-        disc_.set_points(keep);  // st_ (evaluated with `keep`) still describes phi
-        return ok ? std::abs(std::log(mass[0] / mass[1])) : INFINITY;
     }
 
     /// The points per axis of rho's means over the dual cells of phi's mesh: from `first` up by
@@ -916,7 +905,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 use_points(1, phi0);
                 return !(gap <= kResolvedGap);
             }
-            if (!(gap < kResolvedGap)) gap = solver.resolution_gap(phi0, kAutoDensityPoints);
+            if (!(gap < kResolvedGap)) gap = solver.sampling_gap(phi0, kAutoDensityPoints).node;
             use_points(gap > kResolvedGap ? means(phi0) : 1, phi0);
             predicted_gap = gap * shrink;
             return false;
@@ -1076,7 +1065,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // from a map that does not see it. Continuation with the means instead (see kMassGap;
             // means() rather than means_points: a warm start's sampling may have been the means)
             if (auto_points && !finest && resampled && solver.points() == 1 && o.status == SolveStatus::Converged &&
-                rep.newton_iterations < budget && solver.mass_gap(phi, means(phi_start)) > kMassGap) {
+                rep.newton_iterations < budget && solver.sampling_gap(phi, means(phi_start)).mass > kMassGap) {
                 unrepresented = true;
                 o.status = SolveStatus::MaxIterations;
             }
