@@ -32,6 +32,7 @@ add_library(otmesh_core STATIC
   cpp/src/grid.cpp
   cpp/src/layout.cpp
   cpp/src/density.cpp
+  cpp/src/seam.cpp
   cpp/src/interpolate.cpp
   cpp/src/geometry.cpp
   cpp/src/stencil.cpp

@@ -122,6 +122,7 @@ def test_callable_called_on_whole_arrays():
     m = otmesh.solve(f, n=33, domain=((-1, 1), (-1, 1)))
     assert m.converged
     # one call per residual evaluation: a few dozen calls, each on whole arrays of all nodes (of
-    # the 17 x 17 or the 33 x 33 grid of nested iteration)
+    # the 17 x 17 or the 33 x 33 grid of nested iteration), or of all cells (the 16 x 16 centres
+    # of the coarse grid's cells, where auto sampling weighs the node values' mass)
     assert len(calls) < 100
-    assert all(s[0] >= 17 * 17 for s in calls)
+    assert all(s[0] >= 16 * 16 for s in calls)

@@ -271,3 +271,57 @@ def test_node_values_that_miss_rhos_mass_on_a_coarse_grid_give_way_to_the_means(
     assert all(level.density_points > 1 for level in rest)
     assert m.iterations < 30
     assert m.levels[-1].continuation_steps == 0
+
+
+def test_node_values_whose_mesh_misses_rhos_mass_give_way_to_the_means():
+    # Reliability campaign case 140: a bump of height 321 seven cells wide on a 0.43 x 0.49 box,
+    # 82 x 81 nodes. The coarse grids needed the means; the finest grid's gap, predicted from theirs
+    # as falling with h^2 (0.0066), chose node values, which converged in 15 steps to a mesh that
+    # adapted to a problem that does not see the bump: theta_h 25% below the mean of rho over the
+    # mesh (3-point Gauss). Converged node values are now kept only if the midpoint rule over their
+    # mesh's cells weighs rho's mass within 1% of theta_h |box| (0.055 measured here; resolved
+    # densities measure 0.0002-0.0013); else the means are solved from the grid's adapted start:
+    # theta_h within 0.5% (measured 0.4%), 22 finest-grid steps (15 node values, 7 means).
+    rho = D.ring(320.753, 664.035, 0.0, centre=(1.66582, 2.05124))
+    domain = ((1.5542569328238098, 1.9846703854863164), (1.6630239213744984, 2.153497877237418))
+    m = otmesh.solve(rho, n=(82, 81), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.levels[-1].density_points > 1
+    assert abs(m.theta_h / m.theta - 1.0) < 0.02  # (0.0042 measured, 0.25 before)
+    assert m.iterations < 30
+
+
+def test_node_values_that_weigh_rhos_mass_are_kept():
+    # The other side of the same test: a ring the grid resolves (height 10, 1/200 of the box
+    # wide at radius 0.25, 129^2) keeps node values on its finest grid (the midpoint rule over the
+    # mesh's cells agrees with theta_h |box| to O(h^2)), and theta_h with the quadrature of rho.
+    m = otmesh.solve(D.ring(10.0, 200.0, 0.25), n=129, domain=((-0.5, 0.5), (-0.5, 0.5)))
+    assert m.converged and m.levels[-1].density_points == 1
+    assert abs(m.theta_h / m.theta - 1.0) < 1e-3
+
+
+def test_a_density_that_jumps_across_a_periodic_seam_keeps_its_node_values():
+    # Campaign seed 7, case 813: a sinusoid of height 51 on a 2.41 x 1.32 torus that jumps across
+    # its seam in y, 22 x 31 nodes. The midpoint rule over the node values' mesh sees the seam's
+    # jump (theta_h 4.5% off it, 0.034 |log|: the seam's nodes weigh one side), but the means,
+    # whose samples jump rho as the mesh moves them across the seam, do not converge there: tried,
+    # they failed after 6-15 steps (25-34 finest-grid steps in all). The mesh-mass test is not
+    # applied where rho jumps across a periodic seam (otmesh._core.seam_jumps): 19 steps, node
+    # values (measured).
+    rho = D.sinusoid(
+        51.32235999866199,
+        3.8308042644847964,
+        0.2643572497098614,
+        period=2.4131226811870277,
+        shift=-0.6988400361699569,
+        y0=1.8488699532903246,
+    )
+    domain = ((-0.6988400361699569, 1.7142826450170707), (1.1879768290156711, 2.509763077564978))
+    grid, _, _ = otmesh.solver.make_grid((22, 31), domain, "periodic")
+    ((axis, jump, top),) = otmesh._core.seam_jumps(grid, rho.core_for(2))
+    assert axis == 1 and jump > 1e-3 * top
+    with pytest.warns(otmesh.errors.PeriodicityWarning):
+        m = otmesh.solve(rho, n=(22, 31), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.levels[-1].density_points == 1
+    assert m.iterations < 22  # (19 measured; 25 with the means tried, 34 without their crawl stop)

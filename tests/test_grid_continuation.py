@@ -176,10 +176,13 @@ def test_plain_newton_that_is_converging_when_its_allowance_ends_finishes():
     assert m.iterations < 30
     finest = m.levels[-1]
     assert tuple(finest.nodes) == (82, 81) and finest.continuation_steps == 0
-    # one run of Newton on the finest grid: one history entry per step plus the start, the
-    # allowance of 12 passed, and the steps after it converging quadratically
-    assert len(m.history) == m.iterations + 1 and m.iterations > 12
-    h = m.history
+    # node values' run of Newton on the finest grid: one history entry per step plus the start,
+    # the allowance of 12 passed, and the steps after it converging quadratically (15 steps).
+    # Their mesh then misses rho's mass (theta_h 25% off: see test_density_points'
+    # test_node_values_whose_mesh_misses_rhos_mass_give_way_to_the_means), and the means' run
+    # from the same start follows (7 steps, its own start entry)
+    assert len(m.history) == m.iterations + 2 and m.iterations > 12
+    h = m.history[:16]
     assert all(h[k + 1] < 0.5 * h[k] for k in range(11, len(h) - 1))
     # no grid inserted right below it: the grids before are nested iteration's 42 x 41 (81 x 80
     # cells halved) and the ones inserted between that and the finest, 59 x 58 (about the geometric

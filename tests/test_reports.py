@@ -89,10 +89,14 @@ def test_the_reproducer_converges_without_continuation():
     # nested iteration's grids (17, 33, 64 nodes a side), and between them the inserted ones
     assert [v for v in nodes if v in [(17, 17), (33, 33), (64, 64)]] == [(17, 17), (33, 33), (64, 64)]
     assert len(nodes) > 3 and nodes == sorted(nodes)
-    # the same 7 steps at the default rtol; no grid needs continuation in the strength
+    # at the default rtol no grid needs continuation in the strength. The finest grid's node
+    # values converged in 9 steps to a theta_h 19% below the mean of rho over their mesh (the
+    # midpoint rule over its cells: 0.2 |log| from theta_h |box|, kMeshMassGap 0.01); the means
+    # from the grid's start then converge: theta_h within 0.3%, 16 finest-grid steps (measured)
     args["rtol"] = 1e-10
     m = otmesh.solve(**args)
-    assert m.converged and m.residual <= 1e-10 and m.iterations <= 12
+    assert m.converged and m.residual <= 1e-10 and m.iterations < 30
+    assert m.levels[-1].density_points > 1 and abs(m.theta_h / m.theta - 1.0) < 0.01
     assert all(level.continuation_steps == 0 for level in m.levels)
 
 

@@ -1,7 +1,9 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "otmesh/density.hpp"
 #include "otmesh/grid.hpp"
+#include "otmesh/seam.hpp"
 #include "otmesh/vector.hpp"
 
 namespace py = pybind11;
@@ -29,6 +31,21 @@ void bind_grid_dim(py::module_& m, const char* name) {
             const auto n = g.nodes();
             return std::vector<int>(n.begin(), n.end());
         });
+    m.def(
+        "seam_jumps",
+        [](const Grid<D>& g, std::shared_ptr<Density> rho) {
+            std::vector<SeamJump> jumps;
+            {
+                py::gil_scoped_release release;
+                jumps = seam_jumps<D>(g, *rho);
+            }
+            std::vector<py::tuple> out;
+            for (const SeamJump& s : jumps) out.push_back(py::make_tuple(s.axis, s.jump, s.top));
+            return out;
+        },
+        py::arg("grid"), py::arg("density"),
+        "(axis, jump, top) for each periodic axis where rho, at the grid's nodes of the box's two "
+        "sides, differs across the seam by more than 1e-3 of its largest value there (top).");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "otmesh/reduce.hpp"
@@ -357,12 +358,19 @@ void map_geometry(const Layout<D>& lay, const double* phi, const std::array<doub
 }
 
 template <int D>
-void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out) {
+void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out,
+                             int points) {
     require_dimension(rho, D);
-    const double gq[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
-    const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    if (points != 1 && points != 3)
+        throw std::invalid_argument("cell quadrature takes 1 or 3 points per axis, got " + std::to_string(points));
+    // Gauss-Legendre on [0, 1]: the midpoint, or 3 points
+    const double g3[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
+    const double w3[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    const double g1[1] = {0.5}, w1[1] = {1.0};
+    const double* gq = points == 3 ? g3 : g1;
+    const double* gw = points == 3 ? w3 : w1;
     constexpr int NC = 1 << D;
-    constexpr int NG = D == 2 ? 9 : 27;
+    const int NG = points == 3 ? (D == 2 ? 9 : 27) : 1;
     const Layout<D> lay(g);
     std::array<int, D> n = g.nodes();
     std::array<std::size_t, D> fstride{}, cstride{};
@@ -395,8 +403,8 @@ void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D
                 int idx[D];
                 int rest = gi;
                 for (int a = 0; a < D; ++a) {
-                    idx[a] = rest % 3;
-                    rest /= 3;
+                    idx[a] = rest % points;
+                    rest /= points;
                 }
                 double u[D], x[D] = {}, cols[D][D] = {}, wt = 1.0;
                 for (int a = 0; a < D; ++a) {
@@ -433,24 +441,24 @@ void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D
 }
 
 template <int D>
-double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho) {
+double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, int points) {
     Vector cells(g.cells());
-    integrate_density_cells<D>(g, X, rho, cells.data());
+    integrate_density_cells<D>(g, X, rho, cells.data(), points);
     const double* c = cells.data();
     return blocked_sum(cells.size(), [&](std::size_t k) { return c[k]; });
 }
 
-#define OTMESH_GEOMETRY(D)                                                                                        \
-    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                         \
-    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*, const LineHook&);        \
-    template void line_derivatives<D>(const Layout<D>&, const double*, bool, const LineDerivatives&);             \
-    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                          \
-    template CellCheck check_cells<D>(const Layout<D>&, const double*);                                           \
-    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);        \
-    template void map_geometry<D>(const Layout<D>&, const double*, const std::array<double*, D>&, double*);       \
-    template double integrate_density<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&);    \
-    template void integrate_density_cells<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&, \
-                                             double*);
+#define OTMESH_GEOMETRY(D)                                                                                          \
+    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*);                           \
+    template void grid_derivatives<D>(const Layout<D>&, const double*, double*, double*, const LineHook&);          \
+    template void line_derivatives<D>(const Layout<D>&, const double*, bool, const LineDerivatives&);               \
+    template void map_on_unknowns<D>(const Layout<D>&, const double*, double*, double*);                            \
+    template CellCheck check_cells<D>(const Layout<D>&, const double*);                                             \
+    template void cell_geometry<D>(const Grid<D>&, const std::array<const double*, D>&, double*, double*);          \
+    template void map_geometry<D>(const Layout<D>&, const double*, const std::array<double*, D>&, double*);         \
+    template double integrate_density<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&, int); \
+    template void integrate_density_cells<D>(const Grid<D>&, const std::array<const double*, D>&, const Density&,   \
+                                             double*, int);
 OTMESH_GEOMETRY(2)
 OTMESH_GEOMETRY(3)
 #undef OTMESH_GEOMETRY

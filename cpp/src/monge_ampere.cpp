@@ -9,9 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "otmesh/geometry.hpp"
 #include "otmesh/interpolate.hpp"
 #include "otmesh/ma_discretization.hpp"
 #include "otmesh/reduce.hpp"
+#include "otmesh/seam.hpp"
 #include "otmesh/stencil.hpp"
 #include "otmesh/symmetric.hpp"
 #include "otmesh/transfer.hpp"
@@ -146,6 +148,25 @@ constexpr double kResolvedGap = 0.05;
 /// against densities that jump across a periodic seam, whose node values converge where the
 /// means cannot and carry the chain (campaign cases 199, 415, 731: 0.016-0.058).
 constexpr double kMassGap = 0.2;
+/// Node values that converged on a grid (auto sampling, cold) are kept only if the midpoint
+/// rule's integral of rho over the cells of their mesh is within kMeshMassGap of theta_h |box|
+/// (|log| of the ratio; one density evaluation per cell); else the means are solved from their
+/// mesh. Measured on the reliability campaign (seed 0): resolved densities 0.0002-0.0013; the
+/// converged node values whose theta_h was 16-50% below the mean of rho over their mesh (by
+/// 3-point Gauss quadrature; the feature between the nodes of a mesh that adapted to the node
+/// values: cases 140, 418, 665, 73, 949, 920) 0.023-0.36; their means' theta_h is within 0.1-7%.
+/// (The gap predicted for the finest grid from the coarser grids, h^2 decay, was 0.007-0.05 on
+/// those, and the means' gap on their final meshes 1.7-4.8: the prediction fails where the mesh
+/// adapts to a problem that does not see the feature.) Not where rho jumps across a periodic
+/// seam (seam.hpp): there the node values' theta_h is off by O(jump h) at the seam's nodes, the
+/// midpoint rule sees it, and the means' Newton steps stall (campaign seed 7, cases 630, 813, 929,
+/// 337: 15-26 finest-grid steps became 25-40 with the means tried and failing on every grid
+/// that measured more than kMeshMassGap, 0.012-0.07). The gap falls as h^2 where the node values
+/// resolve rho: a grid after one whose converged node values measured a gap that predicts less
+/// than kMeshMassGap / 10 is not measured (it costs a density evaluation per cell: 0.13 s of a
+/// 2.5 s solve at 2049^2, measured; the ring (10, 200, 0.25) there measures 2.4e-3 at 33^2,
+/// 1.8e-4 at 129^2, 1.3e-5 at 1025^2).
+constexpr double kMeshMassGap = 0.01;
 /// On a grid started from a coarser grid's adapted mesh that may not resolve rho (the coarser
 /// grid's gap, times (h / h_coarse)^2, above kResolvedGap), auto sampling first tries node values
 /// for as long as Newton is in its fast regime (every step a full one that halves max |F| or
@@ -305,6 +326,7 @@ public:
                 const NewtonCallback& cb)
         : g_(g),
           disc_(g, rho, opt.density_points > 0 ? opt.density_points : 1),
+          rho_(rho),
           opt_(opt),
           level_(level),
           nlevels_(nlevels),
@@ -524,6 +546,12 @@ public:
         return trial_;
     }
 
+    /// The next final_state() evaluates its phi afresh (the last Newton call's state was discarded).
+    void forget_state() {
+        last_phi_ = nullptr;
+        current_ = false;
+    }
+
     /// The largest alpha for which the map of the current state's phi + alpha delta keeps
     /// I + H positive definite (see MADiscretization::max_admissible_step).
     double admissible_step(const Vector& delta) const { return disc_.max_admissible_step(st_, delta.data()); }
@@ -639,9 +667,26 @@ public:
         return std::log(m / volume_);
     }
 
+    /// How far `mass` is from the midpoint rule's integral of rho over the cells of the mesh of
+    /// the whole phi (no split): |log| of their ratio (cells by the absolute value of their
+    /// Jacobian: meant for a valid mesh). One density evaluation per cell.
+    double mesh_mass_gap(const Vector& phi, double mass) const {
+        const Layout<D>& lay = *disc_.layout();
+        std::vector<Vector> X(D, Vector(g_.full_size()));
+        std::array<double*, D> out;
+        std::array<const double*, D> in;
+        for (int a = 0; a < D; ++a) {
+            out[std::size_t(a)] = X[std::size_t(a)].data();
+            in[std::size_t(a)] = X[std::size_t(a)].data();
+        }
+        map_geometry<D>(lay, phi.data(), out, nullptr);
+        return std::abs(std::log(mass / integrate_density<D>(g_, in, rho_, 1)));
+    }
+
 private:
     Grid<D> g_;
     MADiscretization<D> disc_;
+    const Density& rho_;
     const NewtonOptions& opt_;
     int level_, nlevels_;
     const NewtonCallback& cb_;
@@ -764,7 +809,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     };
     Vector change;                    // the last grid's phi minus its start (warm nested iteration)
     double predicted_gap = INFINITY;  // auto sampling: the gap this grid is expected to have
-    int coarser_points = 1;           // how the last grid that converged sampled rho at its end
+    // auto sampling: the mesh-mass gap (kMeshMassGap) this grid's node values are expected to have
+    double predicted_mass_gap = INFINITY;
+    // rho jumps across a periodic seam (see kMeshMassGap)
+    const bool seam_jump = opt.density_points == 0 && !seam_jumps<D>(grid, rho).empty();
+    int coarser_points = 1;  // how the last grid that converged sampled rho at its end
     MongeAmpereResult<D> res;
     res.grid = grid;
     Vector phi;
@@ -925,8 +974,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             phi = std::move(coarse);
             s = coarse_s;
             predicted_gap = coarse_gap;
+            predicted_mass_gap = INFINITY;  // (the inserted grid measures its own)
             --l;
         };
+        // the adapted start's mesh (phi whole) and s, for auto sampling's means after node values
+        // that missed rho's mass (empty: the grid started from the identity)
+        Vector level_start;
+        double level_start_s = 0.0;
         if (have_guess || start) {
             const bool guess = start && warm_start.guess;
             if (guess) {
@@ -978,6 +1032,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
             base = phi;
             solver.set_base(base);
+            level_start = base;
+            level_start_s = s;
             phi = filled(g.size(), 0.0);
             const Vector phi_start = phi;
             const double s_start = s;
@@ -1079,6 +1135,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 // height 417 half a cell wide on a 22 x 29 grid, converged in 16 steps to a mesh
                 // whose theta_h was 57% below the mean of rho, the ring between the nodes)
                 predicted_gap = INFINITY;
+                predicted_mass_gap = INFINITY;
                 l = -1;
                 continue;
             }
@@ -1212,6 +1269,57 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 if (solver.points() != plain_points) solver.set_points(plain_points);
                 solver.set_base(base);
                 o.status = SolveStatus::ContinuationFailed;
+            }
+        }
+        const double mass_prediction = predicted_mass_gap;
+        predicted_mass_gap = INFINITY;  // (for the next grid, unless this one's is measured or predicted below)
+        if (auto_points && !seam_jump && solver.points() == 1 && o.status == SolveStatus::Converged &&
+            mass_prediction < kMeshMassGap / 10.0) {
+            // not measured (a density evaluation per cell, 5% of a 2049^2 solve): predicted
+            predicted_mass_gap = mass_prediction * shrink;
+        } else if (auto_points && !seam_jump && solver.points() == 1 && o.status == SolveStatus::Converged &&
+                   !(warm_start.points && !warm_start.points->empty()) && rep.newton_iterations < budget) {
+            // node values that converged are the grid's solution only if their mesh weighs rho's
+            // mass as theta_h says (kMeshMassGap); else the means, from the grid's adapted start
+            // (the node values' mesh adapted to a problem that does not see the feature: campaign
+            // case 140, 15 Newton steps from there, 6 from the start) or, started from the
+            // identity, from the node values' mesh; and the next grid tests its own sampling (the
+            // gap predicted for it came from a mesh that did not see the feature)
+            Vector whole = phi;
+            if (!base.empty())
+                parallel_set(whole.size(), whole.data(), [&](std::size_t k) { return phi[k] + base[k]; });
+            const double mass_gap = solver.mesh_mass_gap(whole, std::exp(s) * g.volume());
+            if (!(mass_gap > kMeshMassGap)) predicted_mass_gap = mass_gap * shrink;
+            if (mass_gap > kMeshMassGap) {
+                predicted_gap = INFINITY;
+                Vector kept_phi = phi, kept_base = base;
+                const double kept_s = s;
+                const auto kept = o;
+                if (!level_start.empty()) {
+                    base = level_start;
+                    s = level_start_s;
+                } else {
+                    base = std::move(whole);
+                }
+                solver.set_base(base);
+                phi = filled(g.size(), 0.0);
+                solver.set_points(means(phi));
+                // (ended at its first crawling step: a start too far for the means is not tried
+                // further, and the node values stand)
+                o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, budget - rep.newton_iterations), hist, 0.0,
+                                  false, true);
+                rep.newton_iterations += o.iterations;
+                o = finish(o, hist, false, true);
+                if (o.status != SolveStatus::Converged) {
+                    // the node values' solution stands (converged, valid; theta_h as it was)
+                    solver.set_points(1);
+                    phi = std::move(kept_phi);
+                    base = std::move(kept_base);
+                    solver.set_base(base);
+                    s = kept_s;
+                    o = kept;
+                    solver.forget_state();
+                }
             }
         }
         if (o.status == SolveStatus::Stagnated && o.residual > tol && rep.newton_iterations < budget) {

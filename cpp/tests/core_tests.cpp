@@ -17,9 +17,11 @@
 #endif
 
 #include "otmesh/density.hpp"
+#include "otmesh/geometry.hpp"
 #include "otmesh/interpolate.hpp"
 #include "otmesh/monge_ampere.hpp"
 #include "otmesh/multigrid.hpp"
+#include "otmesh/seam.hpp"
 #include "otmesh/stencil.hpp"
 #include "otmesh/transfer.hpp"
 
@@ -236,10 +238,38 @@ void convex_interpolation() {
     check(ratio > 6.0, "convex interpolation: error ratio per halving " + std::to_string(ratio) + " (third order: 8)");
 }
 
+// The cell quadratures (3-point Gauss and the midpoint rule) on an affine image of a grid: the
+// multilinear cells are parallelograms, and both rules integrate a constant exactly (the cells'
+// Jacobians are constant), to rounding; seam_jumps finds a ring cut by a periodic axis and no
+// jump of a constant
+void cell_quadrature_and_seams() {
+    const Grid<2> g = make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Neumann});
+    const std::size_t nf = g.full_size();
+    std::vector<double> X0(nf), X1(nf);
+    for (std::size_t k = 0; k < nf; ++k) {
+        const double u = g.axis(0).coord(int(k / 8)), v = g.axis(1).coord(int(k % 8));
+        X0[k] = 2.0 * u + 0.5 * v;  // det of the affine map: 2 * 3 - 0.5 * 0.25 = 5.875 (the box: 1 x 1.3)
+        X1[k] = 0.25 * u + 3.0 * v;
+    }
+    const ConstantDensity two(2.0);
+    for (const int points : {1, 3}) {
+        const double I = integrate_density<2>(g, {X0.data(), X1.data()}, two, points);
+        check(std::abs(I - 2.0 * 5.875 * 1.3) < 1e-12, "cell quadrature (" + std::to_string(points) +
+                                                           " points per axis): a constant integrated exactly, " +
+                                                           std::to_string(I));
+    }
+    const Grid<2> torus = make_grid<2>({17, 17}, {Boundary::Periodic, Boundary::Neumann});
+    const auto cut = seam_jumps<2>(torus, RingDensity(10.0, 50.0, 0.2, {0.1, 0.5}));
+    check(cut.size() == 1 && cut[0].axis == 0 && cut[0].jump > 1e-3 * cut[0].top,
+          "seam_jumps: a ring centred near x = 0 is cut by the periodic axis 0");
+    check(seam_jumps<2>(torus, two).empty(), "seam_jumps: a constant does not jump");
+}
+
 }  // namespace
 
 int main() {
     convex_interpolation();
+    cell_quadrature_and_seams();
     galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");
     galerkin_against_dense<3>(make_grid<3>({7, 6, 9}, {Boundary::Periodic, Boundary::Neumann, Boundary::Neumann}),
                               "3-D galerkin");

@@ -55,6 +55,7 @@ __all__: list[str] = [
     "nested_grids",
     "release_cached_memory",
     "smooth_nodes",
+    "seam_jumps",
     "solve_monge_ampere",
     "solver_memory_estimate",
 ]
@@ -794,6 +795,18 @@ def smooth_nodes(
 def smooth_nodes(
     grid: Grid3, values: numpy.typing.NDArray[numpy.float64], passes: typing.SupportsInt | typing.SupportsIndex
 ) -> numpy.typing.NDArray[numpy.float64]: ...
+@typing.overload
+def seam_jumps(grid: Grid2, density: Density) -> list[tuple[int, float, float]]:
+    """
+    (axis, jump, top) for each periodic axis where rho, at the grid's nodes of the box's two sides, differs across the seam by more than 1e-3 of its largest value there (top).
+    """
+
+@typing.overload
+def seam_jumps(grid: Grid3, density: Density) -> list[tuple[int, float, float]]:
+    """
+    (axis, jump, top) for each periodic axis where rho, at the grid's nodes of the box's two sides, differs across the seam by more than 1e-3 of its largest value there (top).
+    """
+
 @typing.overload
 def solve_monge_ampere(
     grid: Grid2,

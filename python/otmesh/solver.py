@@ -380,27 +380,6 @@ def _hooks(callback, progress):
     return hook
 
 
-def _seam_jumps(density, box, bcs, shape) -> list[tuple[int, float, float]]:
-    """(axis, largest |rho(lo side) - rho(hi side)|, largest rho there) for each periodic axis
-    where rho differs across the seam by more than 1e-3 of its largest value there, rho
-    evaluated at the grid's nodes of the two sides."""
-    out = []
-    for a, bc in enumerate(bcs):
-        if bc != "periodic":
-            continue
-        others = [np.linspace(lo, hi, c) for b, ((lo, hi), c) in enumerate(zip(box, shape)) if b != a]
-        face = np.meshgrid(*others, indexing="ij")
-        sides = []
-        for x in box[a]:
-            coords = [*face[:a], np.full_like(face[0], x), *face[a:]]
-            sides.append(np.asarray(density(*coords), dtype=float))
-        jump = float(np.max(np.abs(sides[0] - sides[1])))
-        top = float(max(np.max(np.abs(sides[0])), np.max(np.abs(sides[1]))))
-        if jump > 1e-3 * top:
-            out.append((a, jump, top))
-    return out
-
-
 def _run(
     grid,
     box,
@@ -423,7 +402,7 @@ def _run(
     list) receives the coarse grids' phi for the next warm start."""
     dim = len(box)
     compiled = density.core_for(dim)
-    for axis, jump, top in _seam_jumps(density, box, bcs, grid.nodes):
+    for axis, jump, top in _core.seam_jumps(grid, compiled):
         warnings.warn(
             f"rho is not periodic on axis {axis} (periodic): it differs by up to {jump:.3g} (of {top:.3g}) "
             "between the box's two sides there, so it is discontinuous across the seam",

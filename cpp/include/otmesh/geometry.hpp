@@ -78,15 +78,18 @@ void cell_geometry(const Grid<D>& g, const std::array<const double*, D>& X, doub
 template <int D>
 void map_geometry(const Layout<D>& lay, const double* phi, const std::array<double*, D>& X, double* jac);
 
-/// Integral of rho over the physical domain by 3-point Gauss quadrature per axis on each
-/// multilinear cell of the mesh (X[a] full-grid nodes). The cells tile the domain, and an adapted
-/// mesh resolves rho's features, so this is accurate where a uniform rule is not.
+/// Integral of rho over the physical domain by Gauss quadrature per axis on each multilinear
+/// cell of the mesh (X[a] full-grid nodes): 3 points (the default), or 1 (the midpoint rule, a
+/// ninth of the density evaluations in 2-D). The cells tile the domain, and an adapted mesh
+/// resolves rho's features, so this is accurate where a uniform rule is not. Throws
+/// std::invalid_argument for other point counts.
 template <int D>
-double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho);
+double integrate_density(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, int points = 3);
 
 /// The same quadrature cell by cell: out[c] is the integral of rho over cell c (g.cells()
 /// values, the cells in row-major order of their first node).
 template <int D>
-void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out);
+void integrate_density_cells(const Grid<D>& g, const std::array<const double*, D>& X, const Density& rho, double* out,
+                             int points = 3);
 
 }  // namespace otmesh
