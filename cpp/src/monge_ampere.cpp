@@ -150,22 +150,24 @@ constexpr double kResolvedGap = 0.05;
 constexpr double kMassGap = 0.2;
 /// Node values that converged on a grid (auto sampling, cold) are kept only if the midpoint
 /// rule's integral of rho over the cells of their mesh is within kMeshMassGap of theta_h |box|
-/// (|log| of the ratio; one density evaluation per cell); else the means are solved from their
-/// mesh. Measured on the reliability campaign (seed 0): resolved densities 0.0002-0.0013; the
-/// converged node values whose theta_h was 16-50% below the mean of rho over their mesh (by
-/// 3-point Gauss quadrature; the feature between the nodes of a mesh that adapted to the node
-/// values: cases 140, 418, 665, 73, 949, 920) 0.023-0.36; their means' theta_h is within 0.1-7%.
-/// (The gap predicted for the finest grid from the coarser grids, h^2 decay, was 0.007-0.05 on
-/// those, and the means' gap on their final meshes 1.7-4.8: the prediction fails where the mesh
-/// adapts to a problem that does not see the feature.) Not where rho jumps across a periodic
-/// seam (seam.hpp): there the node values' theta_h is off by O(jump h) at the seam's nodes, the
-/// midpoint rule sees it, and the means' Newton steps stall (campaign seed 7, cases 630, 813, 929,
-/// 337: 15-26 finest-grid steps became 25-40 with the means tried and failing on every grid
-/// that measured more than kMeshMassGap, 0.012-0.07). The gap falls as h^2 where the node values
-/// resolve rho: a grid after one whose converged node values measured a gap that predicts less
-/// than kMeshMassGap / 10 is not measured (it costs a density evaluation per cell: 0.13 s of a
-/// 2.5 s solve at 2049^2, measured; the ring (10, 200, 0.25) there measures 2.4e-3 at 33^2,
-/// 1.8e-4 at 129^2, 1.3e-5 at 1025^2).
+/// (|log| of the ratio; one density evaluation per cell); else the means are solved from the
+/// grid's adapted start (from the node values' mesh on a grid started from the identity), and
+/// the node values stand if they do not converge. Measured on the reliability campaign (seed 0):
+/// resolved densities 0.0002-0.0013; the converged node values whose theta_h was 16-50% below
+/// the mean of rho over their mesh (by 3-point Gauss quadrature; the feature between the nodes
+/// of a mesh that adapted to the node values: cases 140, 418, 665, 73, 949, 920) 0.023-0.36;
+/// their means' theta_h is within 0.1-7%. (The gap predicted for the finest grid from the
+/// coarser grids, h^2 decay, was 0.007-0.05 on those, and the means' gap on their final meshes
+/// 1.7-4.8: the prediction fails where the mesh adapts to a problem that does not see the
+/// feature.) Not where rho jumps across a periodic seam (seam.hpp): there the node values'
+/// theta_h is off by O(jump h) at the seam's nodes, the midpoint rule sees it, and the means'
+/// Newton steps stall (campaign seed 7, cases 630, 813, 929, 337: 15-26 finest-grid steps became
+/// 25-40 with the means tried and failing on every grid that measured more than kMeshMassGap,
+/// 0.012-0.07). The gap falls as h^2 where the node values resolve rho: a grid after one whose
+/// converged node values measured a gap that predicts less than kMeshMassGap / 10 is not
+/// measured (it costs a density evaluation per cell: 0.13 s of a 2.5 s solve at 2049^2,
+/// measured; the ring (10, 200, 0.25) there measures 2.4e-3 at 33^2, 1.8e-4 at 129^2, 1.3e-5
+/// at 1025^2).
 constexpr double kMeshMassGap = 0.01;
 /// On a grid started from a coarser grid's adapted mesh that may not resolve rho (the coarser
 /// grid's gap, times (h / h_coarse)^2, above kResolvedGap), auto sampling first tries node values
@@ -1273,12 +1275,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         }
         const double mass_prediction = predicted_mass_gap;
         predicted_mass_gap = INFINITY;  // (for the next grid, unless this one's is measured or predicted below)
-        if (auto_points && !seam_jump && solver.points() == 1 && o.status == SolveStatus::Converged &&
-            mass_prediction < kMeshMassGap / 10.0) {
+        const bool node_values_converged =
+            auto_points && !seam_jump && solver.points() == 1 && o.status == SolveStatus::Converged;
+        if (node_values_converged && mass_prediction < kMeshMassGap / 10.0) {
             // not measured (a density evaluation per cell, 5% of a 2049^2 solve): predicted
             predicted_mass_gap = mass_prediction * shrink;
-        } else if (auto_points && !seam_jump && solver.points() == 1 && o.status == SolveStatus::Converged &&
-                   !(warm_start.points && !warm_start.points->empty()) && rep.newton_iterations < budget) {
+        } else if (node_values_converged && !(warm_start.points && !warm_start.points->empty()) &&
+                   rep.newton_iterations < budget) {
             // node values that converged are the grid's solution only if their mesh weighs rho's
             // mass as theta_h says (kMeshMassGap); else the means, from the grid's adapted start
             // (the node values' mesh adapted to a problem that does not see the feature: campaign
