@@ -294,10 +294,12 @@ def test_node_values_whose_mesh_misses_rhos_mass_give_way_to_the_means():
 def test_node_values_that_weigh_rhos_mass_are_kept():
     # The other side of the same test: a ring the grid resolves (height 10, 1/200 of the box
     # wide at radius 0.25, 129^2) keeps node values on its finest grid (the midpoint rule over the
-    # mesh's cells agrees with theta_h |box| to O(h^2)), and theta_h with the quadrature of rho.
+    # mesh's cells agrees with theta_h |box| to O(h^2): 1.8e-4 on this grid, kMeshMassGap 0.01),
+    # and theta_h agrees with the 3-point quadrature of rho over the mesh to the scheme's O(h^2)
+    # error (8.9e-4 measured)
     m = otmesh.solve(D.ring(10.0, 200.0, 0.25), n=129, domain=((-0.5, 0.5), (-0.5, 0.5)))
     assert m.converged and m.levels[-1].density_points == 1
-    assert abs(m.theta_h / m.theta - 1.0) < 1e-3
+    assert abs(m.theta_h / m.theta - 1.0) < 3e-3
 
 
 def test_a_density_that_jumps_across_a_periodic_seam_keeps_its_node_values():

@@ -979,10 +979,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             predicted_mass_gap = INFINITY;  // (the inserted grid measures its own)
             --l;
         };
-        // the adapted start's mesh (phi whole) and s, for auto sampling's means after node values
-        // that missed rho's mass (empty: the grid started from the identity)
-        Vector level_start;
-        double level_start_s = 0.0;
+        // the adapted start's s, for auto sampling's means after node values that missed rho's
+        // mass (the start's phi is `base`, which plain Newton does not change)
+        double start_s = 0.0;
         if (have_guess || start) {
             const bool guess = start && warm_start.guess;
             if (guess) {
@@ -1034,8 +1033,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             }
             base = phi;
             solver.set_base(base);
-            level_start = base;
-            level_start_s = s;
+            start_s = s;
             phi = filled(g.size(), 0.0);
             const Vector phi_start = phi;
             const double s_start = s;
@@ -1295,15 +1293,16 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (!(mass_gap > kMeshMassGap)) predicted_mass_gap = mass_gap * shrink;
             if (mass_gap > kMeshMassGap) {
                 predicted_gap = INFINITY;
-                Vector kept_phi = phi, kept_base = base;
+                // (node values that converged came from plain Newton: a non-empty base is the
+                // grid's adapted start, an empty one the identity's grid)
+                const bool adapted = !base.empty();
+                Vector kept_phi = phi;
                 const double kept_s = s;
                 const auto kept = o;
-                if (!level_start.empty()) {
-                    base = level_start;
-                    s = level_start_s;
-                } else {
+                if (adapted)
+                    s = start_s;
+                else
                     base = std::move(whole);
-                }
                 solver.set_base(base);
                 phi = filled(g.size(), 0.0);
                 solver.set_points(means(phi));
@@ -1317,7 +1316,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     // the node values' solution stands (converged, valid; theta_h as it was)
                     solver.set_points(1);
                     phi = std::move(kept_phi);
-                    base = std::move(kept_base);
+                    if (!adapted) base.clear();
                     solver.set_base(base);
                     s = kept_s;
                     o = kept;

@@ -258,6 +258,22 @@ void cell_quadrature_and_seams() {
                                                            " points per axis): a constant integrated exactly, " +
                                                            std::to_string(I));
     }
+    // the same in 3-D: an affine map of determinant 2 * 3 * 0.5 = 3 on a 1 x 1.3 x 1.6 box
+    const Grid<3> g3 = make_grid<3>({5, 4, 6}, {Boundary::Neumann, Boundary::Neumann, Boundary::Neumann});
+    std::vector<double> Y0(g3.full_size()), Y1(g3.full_size()), Y2(g3.full_size());
+    for (std::size_t k = 0; k < g3.full_size(); ++k) {
+        const double u = g3.axis(0).coord(int(k / 24)), v = g3.axis(1).coord(int(k / 6 % 4));
+        const double w = g3.axis(2).coord(int(k % 6));
+        Y0[k] = 2.0 * u + 0.5 * w;
+        Y1[k] = 3.0 * v;
+        Y2[k] = 0.5 * w;
+    }
+    for (const int points : {1, 3}) {
+        const double I = integrate_density<3>(g3, {Y0.data(), Y1.data(), Y2.data()}, two, points);
+        check(std::abs(I - 2.0 * 3.0 * 1.3 * 1.6) < 1e-12, "3-D cell quadrature (" + std::to_string(points) +
+                                                               " points per axis): a constant integrated exactly, " +
+                                                               std::to_string(I));
+    }
     const Grid<2> torus = make_grid<2>({17, 17}, {Boundary::Periodic, Boundary::Neumann});
     const auto cut = seam_jumps<2>(torus, RingDensity(10.0, 50.0, 0.2, {0.1, 0.5}));
     check(cut.size() == 1 && cut[0].axis == 0 && cut[0].jump > 1e-3 * cut[0].top,
