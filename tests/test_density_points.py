@@ -242,8 +242,9 @@ def test_the_grid_below_a_solves_only_grid_tests_its_own_sampling():
     # untested; they and then the finest grid's node values converged (16 steps) to a mesh that
     # does not see the ring: theta_h 57% below the mean of rho over the mesh (measured). The grid
     # below now tests its gap like any first grid: the means on every grid, theta_h within 6.2%
-    # of it (measured; the finest grid's 13-point means still alias the ring a little), after
-    # continuation on every grid (181 finest-grid steps: see the README's slow cases).
+    # of it (measured; the finest grid's means still alias the ring a little), after
+    # continuation on every grid (18 finest-grid steps with its density model limited,
+    # tests/test_strength_continuation.py; 181 before).
     rho = D.ring(417.24, 520.924, 0.0740434, centre=(6.52171, -1.55343))
     domain = ((1.973712878326277, 8.29958767666997), (-1.8486052343485055, -1.5300122490661199))
     m = otmesh.solve(rho, n=(22, 29), domain=domain)

@@ -251,7 +251,7 @@ void MADiscretization<D>::residual(double t, double s, MAState<D>& st) const {
 
 template <int D>
 void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P,
-                                    bool stencil, double upwind) const {
+                                    bool stencil, double upwind, const double* density_scale) const {
     if (P.size() != layout_->size() || P.pattern() != StencilPattern::Edges)
         P = Stencil<D, float>(layout_, StencilPattern::Edges);
     const std::size_t n = layout_->size();
@@ -298,7 +298,7 @@ void MADiscretization<D>::linearize(const MAState<D>& st, double t, NewtonOperat
         const std::size_t k = std::size_t(kk);
         double A[NJ];
         sym_inverse<D>(st.jac.data() + k * NJ, st.det[k], A);
-        const double tr = t / st.rho[k];
+        const double tr = (density_scale ? t * density_scale[k] : t) / st.rho[k];
         if (!st.dcell.empty()) {
             // the dual-cell mean's dependence on J; the preconditioner keeps J^-1 where the
             // sum would not be positive definite (FGMRES corrects for it)
@@ -416,6 +416,18 @@ void MADiscretization<D>::set_base(const Vector& phi_ref) {
     base_grad_.resize(n * D);
     base_hess_.resize(n * NJ);
     grid_derivatives(*layout_, phi_ref.data(), base_grad_.data(), base_hess_.data());
+}
+
+template <int D>
+void MADiscretization<D>::log_det_change(const MAState<D>& st, const double* delta, double* out) const {
+    line_derivatives(*layout_, delta, false,
+                     [&](std::size_t, std::size_t k0, std::size_t k1, const double*, const double* hline) {
+                         for (std::size_t k = k0; k < k1; ++k) {
+                             double adj[NJ];
+                             sym_adjugate<D>(st.jac.data() + k * NJ, adj);
+                             out[k] = sym_dot<D>(adj, hline + (k - k0) * NJ) / st.det[k];
+                         }
+                     });
 }
 
 /// max_admissible_step is exact below this step; callers use min(1, 0.9 alpha).

@@ -185,6 +185,26 @@ constexpr double kMeshMassGap = 0.01;
 /// step oscillate and the admissible step shrinks to ~1% (measured: 0.009 against 0.26 with it).
 constexpr double kUpwindAbove = 1.0;
 
+/// Inside continuation in the strength, the Newton step's linear model of the density term at
+/// a node, t (grad log rho . grad_h delta + the dual-cell mean's dependence on J : H_h delta),
+/// may predict a change of t log rho of at most kDensityTrust (a factor e^2 in rho) there: where
+/// it predicts more, that node's density terms in the Jacobian are scaled down to it and the step
+/// is solved again (at most kDensityTrustRounds times). Near the solution the predicted changes
+/// are O(max |F|) and this does not act (Newton stays quadratic); the discrete problem is the
+/// same. Why (measured on campaign seed 1's case 0, a ring of height 108 whose wall is 1/11 of a
+/// cell along the long axis of a 7.96 x 0.194 box): at the node that limited the admissible step
+/// to 3-10% of the Newton step, the step's model of t log rho changed by +11 to +43, where log
+/// rho ranges over 4.7 on the whole grid, and its log det by about as much the other way: the
+/// model is extrapolated far past the ring's wall, and the step compresses the cell to make up
+/// for it. Measured on the reliability campaign (seeds 0, 7, 3; 1000 cases each): converged
+/// 993, 993, 996 -> 995, 994, 996 (gained 697, 975, 392, in 185, 168 and 122 finest-grid steps:
+/// former failures), the slow cases among those that converged before 110 181 -> 18 finest-grid
+/// steps, 87 87 -> 55, 368 165 -> 171, no case under 30 steps before at 30 or more. Limiting it
+/// in plain Newton too: 993, 995, 995 converged, and 333 (a bump its start's mesh does not see)
+/// 28 -> 45 steps; to 1 instead of 2 there: 992, 994, 995.
+constexpr double kDensityTrust = 2.0;
+constexpr int kDensityTrustRounds = 2;
+
 /// Newton steps after a stall at the rounding level, from a fresh split phi = base + psi.
 constexpr int kPolishSteps = 4;
 
@@ -394,7 +414,8 @@ public:
             // near the solution the operator changes by O(max |F|) between steps: the previous
             // step's preconditioner is as good, and its setup is skipped
             const bool rebuild = !mg_ || !(fmax < opt_.reuse_preconditioner) || last_t_ != t;
-            disc_.linearize(st_, t, op_, L_, rebuild, upwind_far_ && fmax > kUpwindAbove ? 1.0 : 0.0);
+            const double upwind = upwind_far_ && fmax > kUpwindAbove ? 1.0 : 0.0;
+            disc_.linearize(st_, t, op_, L_, rebuild, upwind);
             if (!mg_)
                 mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
             else if (rebuild)
@@ -432,8 +453,19 @@ public:
             double eta = std::min(opt_.forcing_max, fmax);
             eta = std::max(eta, kTolMargin * tol / fmax);
             eta = std::min(eta, opt_.forcing_max);
-            const KrylovResult kr = fgmres(A, M, rhs, z, eta, opt_.krylov, krylov_work_);
+            KrylovResult kr = fgmres(A, M, rhs, z, eta, opt_.krylov, krylov_work_);
             krylov_ += kr.iterations;
+            // (in continuation) where the step's linear model of the density term predicts more
+            // change of t log rho than kDensityTrust at a node, that node's density terms are
+            // scaled down to it and the step solved again
+            for (int round = 0; limit_density_ && round < kDensityTrustRounds; ++round) {
+                if (!limit_density_model(z.data(), round == 0)) break;
+                disc_.linearize(st_, t, op_, L_, true, upwind, density_scale_.data());
+                mg.compute(L_);
+                std::fill(z.begin(), z.end(), 0.0);
+                kr = fgmres(A, M, rhs, z, eta, opt_.krylov, krylov_work_);
+                krylov_ += kr.iterations;
+            }
             parallel_set(n, delta.data(), [&](std::size_t k) { return z[k]; });
             const double dsigma = z[n];
             // --- line search: admissible (untangled) and sufficient decrease of ||F||_2
@@ -496,6 +528,28 @@ public:
                 return stop(SolveStatus::MaxIterations);
             fprev = fmax;
         }
+    }
+
+    /// Scales down (density_scale_, reset to ones when `fresh`) the density terms of the nodes
+    /// where the Newton step delta's linear model predicts a change of t log rho larger than
+    /// kDensityTrust: L delta - tr(J^-1 H_h delta), the part of the change of F that is not
+    /// log det's. Returns whether any node was scaled (the step is then solved again).
+    bool limit_density_model(const double* delta, bool fresh) {
+        const std::size_t n = g_.size();
+        if (fresh) density_scale_.assign(n, 1.0);
+        log_det_.resize(n);
+        applied_.resize(n);
+        disc_.log_det_change(st_, delta, log_det_.data());
+        op_.apply(delta, applied_.data());
+        bool any = false;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double change = std::abs(applied_[k] - log_det_[k]);
+            if (change > kDensityTrust) {
+                density_scale_[k] *= kDensityTrust / change;
+                any = true;
+            }
+        }
+        return any;
     }
 
     /// Make the start phi admissible by moving it towards a map known to be admissible, as
@@ -635,6 +689,9 @@ public:
     /// Whether the Jacobian is upwinded far from the solution (kUpwindAbove); off inside
     /// continuation in the strength, whose steps start near a solution.
     void set_upwind_far(bool on) { upwind_far_ = on; }
+    /// Whether each Newton step's density model is limited (kDensityTrust); on inside
+    /// continuation in the strength only.
+    void set_limit_density(bool on) { limit_density_ = on; }
 
     int krylov_iterations() const { return krylov_; }
     const MAState<D>& state() const { return st_; }
@@ -698,12 +755,14 @@ private:
     Stencil<D, float> L_;                      ///< the same operator for the preconditioner.
     std::unique_ptr<Multigrid<D, float>> mg_;  ///< the preconditioner's hierarchy, recomputed each step.
     KrylovWorkspace krylov_work_;
+    Vector density_scale_, log_det_, applied_;  ///< limit_density_model's scale and work arrays.
     MAState<D> st_, trial_;
     Vector r0_;
     int krylov_ = 0;
     double last_t_ = -1.0;              ///< the strength the preconditioner was built for.
     bool current_ = false;              ///< st_ is the state (with gradient) of the next newton's phi.
     bool upwind_far_ = true;            ///< see set_upwind_far.
+    bool limit_density_ = false;        ///< see set_limit_density.
     const Vector* last_phi_ = nullptr;  ///< the phi of the last newton call, its strength and s
     double last_t_eval_ = -1.0, last_s_ = 0.0;
 };
@@ -1159,6 +1218,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // steps, damped where they would fold the mesh, converge as soon as they are full
             // ones (measured on the reliability campaign: 980 -> 983 converged, 720 among them)
             solver.set_upwind_far(false);
+            // and where a step's model of rho is extrapolated past a sub-cell feature, it is
+            // limited (kDensityTrust)
+            solver.set_limit_density(true);
             // on the coarser grid's path, a step that took at most 4 Newton steps doubles the
             // number of its points the next step covers (predicted by the coarser grid's
             // increment over them), and a failed step that covered several is retried from the
@@ -1257,6 +1319,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 reached = done && tn == 1.0;
             }
             solver.set_upwind_far(true);
+            solver.set_limit_density(false);
             rep.continuation_steps = steps;
             if (reached && (unrepresented || !(last.residual > o.residual))) {
                 phi = cphi;

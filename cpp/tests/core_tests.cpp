@@ -19,8 +19,10 @@
 #include "otmesh/density.hpp"
 #include "otmesh/geometry.hpp"
 #include "otmesh/interpolate.hpp"
+#include "otmesh/ma_discretization.hpp"
 #include "otmesh/monge_ampere.hpp"
 #include "otmesh/multigrid.hpp"
+#include "otmesh/reduce.hpp"
 #include "otmesh/seam.hpp"
 #include "otmesh/stencil.hpp"
 #include "otmesh/transfer.hpp"
@@ -281,9 +283,65 @@ void cell_quadrature_and_seams() {
     check(seam_jumps<2>(torus, two).empty(), "seam_jumps: a constant does not jump");
 }
 
+// The linearised change of log det J along delta, tr(J^-1 H_h delta), against central
+// differences of log det at phi -/+ eps delta (H_h is linear in phi, so the difference's error is
+// O(eps^2) relative: below 1e-6 at eps = 1e-4); and the Newton operator with every node's density
+// terms scaled to zero is that change alone (node values: the density enters only through b)
+template <int D>
+void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string& name) {
+    const MADiscretization<D> disc(g, rho, 1);
+    const std::size_t n = g.size();
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Vector phi(n), delta(n), plus(n), minus(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        phi[k] = 1e-4 * u(gen);  // J = I + H_h phi stays positive definite (|H| <~ 4e-4 / h^2 < 1)
+        delta[k] = u(gen);
+    }
+    MAState<D> st, sp, sm;
+    disc.evaluate(phi.data(), true, st);
+    const double eps = 1e-4 / (max_abs(delta.data(), n) * 4.0 / (g.axis(0).h() * g.axis(0).h()));
+    for (std::size_t k = 0; k < n; ++k) {
+        plus[k] = phi[k] + eps * delta[k];
+        minus[k] = phi[k] - eps * delta[k];
+    }
+    disc.evaluate(plus.data(), false, sp);
+    disc.evaluate(minus.data(), false, sm);
+    Vector change(n);
+    disc.log_det_change(st, delta.data(), change.data());
+    double err = 0.0, big = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double fd = (std::log(sp.det[k]) - std::log(sm.det[k])) / (2.0 * eps);
+        err = std::max(err, std::abs(fd - change[k]));
+        big = std::max(big, std::abs(change[k]));
+    }
+    check(st.admissible && err < 1e-6 * big,
+          name + ": tr(J^-1 H_h delta) against central differences of log det (relative " + std::to_string(err / big) +
+              ")");
+    NewtonOperator<D> op;
+    Stencil<D, float> P;
+    const Vector zero(n, 0.0);
+    disc.linearize(st, 1.0, op, P, false, 0.0, zero.data());
+    Vector applied(n);
+    op.apply(delta.data(), applied.data());
+    double off = 0.0;
+    for (std::size_t k = 0; k < n; ++k) off = std::max(off, std::abs(applied[k] - change[k]));
+    check(off < 1e-12 * big,
+          name + ": density terms scaled to zero leave log det's change alone (" + std::to_string(off / big) + ")");
+    disc.linearize(st, 1.0, op, P, false);
+    op.apply(delta.data(), applied.data());
+    off = 0.0;
+    for (std::size_t k = 0; k < n; ++k) off = std::max(off, std::abs(applied[k] - change[k]));
+    check(off > 1e-3 * big, name + ": unscaled, the density's gradient term adds to it");
+}
+
 }  // namespace
 
 int main() {
+    linearised_log_det<2>(make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic}),
+                          RingDensity(10.0, 50.0, 0.3, {0.5, 0.6}), "2-D linearisation");
+    linearised_log_det<3>(make_grid<3>({9, 8, 7}, {Boundary::Neumann, Boundary::Neumann, Boundary::Periodic}),
+                          RingDensity(10.0, 50.0, 0.3, {0.5, 0.6, 0.7}), "3-D linearisation");
     convex_interpolation();
     cell_quadrature_and_seams();
     galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");

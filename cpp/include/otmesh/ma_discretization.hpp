@@ -106,9 +106,13 @@ public:
     /// (when `stencil`) the same operator as a folded float stencil into P (the
     /// preconditioner's fine level). upwind > 0 adds upwind * |b_a| h_a / 2 to A_aa (the
     /// artificial diffusion of upwinding b . grad): an approximate Jacobian for far from the
-    /// solution, where the exact one's Newton step oscillates on a coarse mesh.
+    /// solution, where the exact one's Newton step oscillates on a coarse mesh. density_scale
+    /// (one factor per node, or null for ones) multiplies the density's terms at each node: b
+    /// and the dual-cell mean's dependence on J.
     void linearize(const MAState<D>& st, double t, NewtonOperator<D>& op, Stencil<D, float>& P, bool stencil = true,
-                   double upwind = 0.0) const;
+                   double upwind = 0.0, const double* density_scale = nullptr) const;
+    /// out[k] = tr(J^-1 H_h delta) at each node: the linearised change of log det J along delta.
+    void log_det_change(const MAState<D>& st, const double* delta, double* out) const;
     /// Largest alpha in (0, inf] with I + H_h(phi + a delta) positive definite at all nodes for
     /// all a in [0, alpha), given J at phi in st: at each node 1 / max(0, -mu_min), mu_min the
     /// smallest eigenvalue of J^-1 H_h delta (symmetric.hpp). Exact where it is below 1.25
