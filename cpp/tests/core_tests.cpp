@@ -38,6 +38,13 @@ void check(bool ok, const std::string& what) {
     if (!ok) ++failures;
 }
 
+/// v in scientific notation (std::to_string's fixed 6 decimals print small errors as 0).
+std::string sci(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2e", v);
+    return buf;
+}
+
 using Dense = std::vector<std::vector<double>>;  // rows
 
 /// The matrix of a linear map on R^n -> R^m from its action on unit vectors.
@@ -284,9 +291,10 @@ void cell_quadrature_and_seams() {
 }
 
 // The linearised change of log det J along delta, tr(J^-1 H_h delta), against central
-// differences of log det at phi -/+ eps delta (H_h is linear in phi, so the difference's error is
-// O(eps^2) relative: below 1e-6 at eps = 1e-4); and the Newton operator with every node's density
-// terms scaled to zero is that change alone (node values: the density enters only through b)
+// differences of log det at phi -/+ eps delta (H_h is linear in phi, so the difference's error
+// is O(eps^2) relative: below 1e-6 at eps = 1e-4; 2.7e-9 and 2.2e-9 measured); and the Newton
+// operator with every node's density terms scaled to zero is that change alone (node values:
+// the density enters only through b)
 template <int D>
 void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string& name) {
     const MADiscretization<D> disc(g, rho, 1);
@@ -316,8 +324,7 @@ void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string&
         big = std::max(big, std::abs(change[k]));
     }
     check(st.admissible && err < 1e-6 * big,
-          name + ": tr(J^-1 H_h delta) against central differences of log det (relative " + std::to_string(err / big) +
-              ")");
+          name + ": tr(J^-1 H_h delta) against central differences of log det (relative " + sci(err / big) + ")");
     NewtonOperator<D> op;
     Stencil<D, float> P;
     const Vector zero(n, 0.0);
@@ -327,12 +334,12 @@ void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string&
     double off = 0.0;
     for (std::size_t k = 0; k < n; ++k) off = std::max(off, std::abs(applied[k] - change[k]));
     check(off < 1e-12 * big,
-          name + ": density terms scaled to zero leave log det's change alone (" + std::to_string(off / big) + ")");
+          name + ": density terms scaled to zero leave log det's change alone (" + sci(off / big) + ")");
     disc.linearize(st, 1.0, op, P, false);
     op.apply(delta.data(), applied.data());
     off = 0.0;
     for (std::size_t k = 0; k < n; ++k) off = std::max(off, std::abs(applied[k] - change[k]));
-    check(off > 1e-3 * big, name + ": unscaled, the density's gradient term adds to it");
+    check(off > 1e-3 * big, name + ": unscaled, the density's gradient term adds to it (" + sci(off / big) + ")");
 }
 
 }  // namespace
