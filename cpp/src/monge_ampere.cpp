@@ -414,7 +414,7 @@ public:
             // near the solution the operator changes by O(max |F|) between steps: the previous
             // step's preconditioner is as good, and its setup is skipped
             const bool rebuild = !mg_ || !(fmax < opt_.reuse_preconditioner) || last_t_ != t;
-            const double upwind = upwind_far_ && fmax > kUpwindAbove ? 1.0 : 0.0;
+            const double upwind = !in_continuation_ && fmax > kUpwindAbove ? 1.0 : 0.0;
             disc_.linearize(st_, t, op_, L_, rebuild, upwind);
             if (!mg_)
                 mg_ = std::make_unique<Multigrid<D, float>>(L_, opt_.multigrid);
@@ -458,7 +458,7 @@ public:
             // (in continuation) where the step's linear model of the density term predicts more
             // change of t log rho than kDensityTrust at a node, that node's density terms are
             // scaled down to it and the step solved again
-            for (int round = 0; limit_density_ && round < kDensityTrustRounds; ++round) {
+            for (int round = 0; in_continuation_ && round < kDensityTrustRounds; ++round) {
                 if (!limit_density_model(z.data(), round == 0)) break;
                 disc_.linearize(st_, t, op_, L_, true, upwind, density_scale_.data());
                 mg.compute(L_);
@@ -542,10 +542,13 @@ public:
         disc_.log_det_change(st_, delta, log_det_.data());
         op_.apply(delta, applied_.data());
         bool any = false;
-        for (std::size_t k = 0; k < n; ++k) {
-            const double change = std::abs(applied_[k] - log_det_[k]);
+        double* scale = density_scale_.data();
+        const double *applied = applied_.data(), *log_det = log_det_.data();
+#pragma omp parallel for schedule(static) reduction(|| : any) if (n > 65536)
+        for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(n); ++k) {
+            const double change = std::abs(applied[k] - log_det[k]);
             if (change > kDensityTrust) {
-                density_scale_[k] *= kDensityTrust / change;
+                scale[k] *= kDensityTrust / change;
                 any = true;
             }
         }
@@ -686,12 +689,10 @@ public:
     /// Use phi as the fixed part of the unknown (see MADiscretization::set_base).
     void set_base(const Vector& phi) { disc_.set_base(phi); }
 
-    /// Whether the Jacobian is upwinded far from the solution (kUpwindAbove); off inside
-    /// continuation in the strength, whose steps start near a solution.
-    void set_upwind_far(bool on) { upwind_far_ = on; }
-    /// Whether each Newton step's density model is limited (kDensityTrust); on inside
-    /// continuation in the strength only.
-    void set_limit_density(bool on) { limit_density_ = on; }
+    /// Whether Newton runs inside continuation in the strength: its steps start near a
+    /// solution, so the Jacobian is not upwinded far from it (kUpwindAbove), and each step's
+    /// model of the density is limited (kDensityTrust).
+    void set_continuation(bool on) { in_continuation_ = on; }
 
     int krylov_iterations() const { return krylov_; }
     const MAState<D>& state() const { return st_; }
@@ -761,8 +762,7 @@ private:
     int krylov_ = 0;
     double last_t_ = -1.0;              ///< the strength the preconditioner was built for.
     bool current_ = false;              ///< st_ is the state (with gradient) of the next newton's phi.
-    bool upwind_far_ = true;            ///< see set_upwind_far.
-    bool limit_density_ = false;        ///< see set_limit_density.
+    bool in_continuation_ = false;      ///< see set_continuation.
     const Vector* last_phi_ = nullptr;  ///< the phi of the last newton call, its strength and s
     double last_t_eval_ = -1.0, last_s_ = 0.0;
 };
@@ -1217,10 +1217,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // 1.06, 0.80, 0.67, then quadratically once below 1), while the exact Jacobian's
             // steps, damped where they would fold the mesh, converge as soon as they are full
             // ones (measured on the reliability campaign: 980 -> 983 converged, 720 among them)
-            solver.set_upwind_far(false);
-            // and where a step's model of rho is extrapolated past a sub-cell feature, it is
-            // limited (kDensityTrust)
-            solver.set_limit_density(true);
+            // (and where a step's model of rho is extrapolated past a sub-cell feature, it is
+            // limited: kDensityTrust)
+            solver.set_continuation(true);
             // on the coarser grid's path, a step that took at most 4 Newton steps doubles the
             // number of its points the next step covers (predicted by the coarser grid's
             // increment over them), and a failed step that covered several is retried from the
@@ -1318,8 +1317,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 }
                 reached = done && tn == 1.0;
             }
-            solver.set_upwind_far(true);
-            solver.set_limit_density(false);
+            solver.set_continuation(false);
             rep.continuation_steps = steps;
             if (reached && (unrepresented || !(last.residual > o.residual))) {
                 phi = cphi;
