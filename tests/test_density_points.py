@@ -241,16 +241,20 @@ def test_the_grid_below_a_solves_only_grid_tests_its_own_sampling():
     # finest grid's prediction of its own next grid (none: no gap), so it sampled rho at its nodes
     # untested; they and then the finest grid's node values converged (16 steps) to a mesh that
     # does not see the ring: theta_h 57% below the mean of rho over the mesh (measured). The grid
-    # below now tests its gap like any first grid: the means on every grid, theta_h within 6.2%
-    # of it (measured; the finest grid's means still alias the ring a little), after
-    # continuation on every grid (18 finest-grid steps with its density model limited,
-    # tests/test_strength_continuation.py; 181 before).
+    # below now tests its gap like any first grid: the means on every grid, theta_h within 6.9%
+    # of it (measured; the finest grid's 15-point means still alias the ring a little). Every
+    # coarser grid runs continuation in the strength; the finest grid, which ran it too (181
+    # finest-grid steps, crawling at 3-10% of the Newton step: see the README's slow cases), now
+    # converges from the last grid's solution in 18 steps (measured), since the density model is
+    # limited inside continuation (kDensityTrust) and the coarser grids' solutions changed with it.
+    # Fewer than 30 is issue 10's step target.
     rho = D.ring(417.24, 520.924, 0.0740434, centre=(6.52171, -1.55343))
     domain = ((1.973712878326277, 8.29958767666997), (-1.8486052343485055, -1.5300122490661199))
     m = otmesh.solve(rho, n=(22, 29), domain=domain)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert all(level.density_points > 1 for level in m.levels if level.converged)
-    assert abs(m.theta_h / m.theta - 1.0) < 0.1  # (0.062 measured, 0.57 before)
+    assert abs(m.theta_h / m.theta - 1.0) < 0.1  # (0.069 measured, 0.57 before)
+    assert m.iterations < 30
 
 
 def test_node_values_that_miss_rhos_mass_on_a_coarse_grid_give_way_to_the_means():

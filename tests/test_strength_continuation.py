@@ -61,22 +61,3 @@ def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     alone = otmesh.solve(rho, n=(49, 62), domain=domain, nested=False, check=False)
     assert alone.levels[-1].continuation_steps > 0
     assert follower.newton_iterations < alone.iterations
-
-
-def test_continuation_limits_the_density_model_where_it_is_extrapolated_past_the_feature():
-    # Reliability campaign case 110: a ring of height 417 whose wall is a 23rd of a cell wide
-    # along x, on a 6.33 x 0.319 box with 22 x 29 nodes (cells of aspect 26). Every grid, the
-    # finest included, runs continuation in the strength; its steps crawled at 3-10% of the
-    # Newton step, the admissible step's limit (on the same kind of case, campaign seed 1's case
-    # 0, measured: at the node that set it, the step's model of t log rho, grad log rho . grad
-    # delta and the mean's dependence on J, changed by +11 to +43 where log rho ranges over 4.7,
-    # and its log det by about as much the other way). That model is now limited to a change of
-    # 2 a node inside continuation (kDensityTrust): 18 finest-grid steps (measured; 181 before).
-    rho = D.ring(417.24, 520.924, 0.0740434, centre=(6.52171, -1.55343))
-    domain = ((1.973712878326277, 8.29958767666997), (-1.8486052343485055, -1.5300122490661199))
-    m = otmesh.solve(rho, n=(22, 29), domain=domain)
-    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
-    assert m.iterations < 30
-    # the mesh is the means' (theta_h within 6.9% of the mean of rho over it, measured; the
-    # 15-point means alias the ring a little on these cells)
-    assert abs(m.theta_h / m.theta - 1.0) < 0.1
