@@ -8,6 +8,7 @@ report that disagrees with its mesh. Prints the counts, the worst residuals and 
     python bench/fuzz.py --cases 1000 --seed 0          # outside CI's budget (tens of minutes)
     python bench/fuzz.py --cases 50 --max-n 65          # a quick look
     python bench/fuzz.py --cases 100 --dim3 0.3         # a third of the cases in 3-D
+    python bench/fuzz.py --cases 100 --dim3 1 --max-n 64 --min-n-3d 17   # 3-D at n = 17..32
 """
 
 from __future__ import annotations
@@ -86,12 +87,12 @@ def random_case(rng: np.random.Generator, max_n: int):
     return f"{kind} amp={amp:.3g} n={n} bc={bc} box={w:.3g}x{h:.3g}", rho, n, domain, bc
 
 
-def random_case_3d(rng: np.random.Generator, max_n: int):
-    """(description, density, n, domain, bc) of one random 3-D case (n up to max_n // 2)."""
+def random_case_3d(rng: np.random.Generator, max_n: int, min_n: int = 9):
+    """(description, density, n, domain, bc) of one random 3-D case (n from min_n up to max_n // 2)."""
     sides = 10 ** rng.uniform(-1, 1, size=3)
     lo = rng.uniform(-2, 2, size=3)
     domain = tuple((float(a), float(a + s)) for a, s in zip(lo, sides))
-    n = tuple(int(v) for v in rng.integers(9, max(10, max_n // 2) + 1, size=3))
+    n = tuple(int(v) for v in rng.integers(min_n, max(min_n + 1, max_n // 2) + 1, size=3))
     size = float(min(sides))
     centre = tuple(float(a + rng.uniform(0.2, 0.8) * s) for a, s in zip(lo, sides))
     kind = str(rng.choice(["ring", "bump", "front"]))
@@ -123,6 +124,7 @@ def main(argv=None):
     p.add_argument("--max-n", type=int, default=257)
     p.add_argument("--rtol", type=float, default=1e-10)
     p.add_argument("--dim3", type=float, default=0.0, help="fraction of 3-D cases (n up to max-n / 2)")
+    p.add_argument("--min-n-3d", type=int, default=9, help="smallest nodes per axis of the 3-D cases")
     p.add_argument("--density-points", type=int, default=None, help="density_points of otmesh.solve (default: auto)")
     p.add_argument("--only", type=int, nargs="*", help="run only these case numbers (drawn as usual)")
     a = p.parse_args(argv)
@@ -131,7 +133,7 @@ def main(argv=None):
     rows, defects = [], []
     for i in range(a.cases):
         three = rng.uniform() < a.dim3
-        desc, rho, n, domain, bc = (random_case_3d if three else random_case)(rng, a.max_n)
+        desc, rho, n, domain, bc = random_case_3d(rng, a.max_n, a.min_n_3d) if three else random_case(rng, a.max_n)
         if a.only and i not in a.only:
             continue
         t0 = time.perf_counter()
@@ -160,7 +162,7 @@ def main(argv=None):
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "
         f"density_points {a.density_points}, "
-        f"n 17..{a.max_n} (3-D 9..{max(10, a.max_n // 2)}), rtol {a.rtol}"
+        f"n 17..{a.max_n} (3-D {a.min_n_3d}..{max(a.min_n_3d + 1, a.max_n // 2)}), rtol {a.rtol}"
     )
     for k, v in counts.items():
         print(f"{k:>18s} {v:6d}  ({100.0 * v / total:.1f}%)")
