@@ -157,7 +157,9 @@ def main(argv=None):
         # how far the discrete mass is from the quadrature of rho over the mesh's cells: large
         # where the grid's samples of rho miss (or overweight) a feature narrower than the cells
         theta_off = abs(m.theta_h / m.theta - 1.0) if m is not None and bad is None else float("nan")
-        rows.append((seconds, residual, steps, status, i, desc, theta_off))
+        # continuation reached a solution of the finest grid's equations whose mesh is tangled
+        tangled = m.report.levels[-1].tangled_solution if m is not None and m.report.levels else 0
+        rows.append((seconds, residual, steps, status, i, desc, theta_off, tangled))
     total = len(rows)
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "
@@ -186,6 +188,11 @@ def main(argv=None):
         print(f"  {r[0]:.2f} s  {r[3]}  case {r[4]}: {r[5]}")
     failed = sorted(r[4] for r in rows if r[3] != "converged")
     print("not converged:", " ".join(map(str, failed)))
+    tangled = [f"{r[4]}:{r[7]}" for r in sorted(rows, key=lambda r: r[4]) if r[3] != "converged" and r[7] > 0]
+    print(
+        "  of which continuation reached a solution of the finest grid's equations with inverted cell "
+        f"corners (case:corners): {len(tangled)} ({' '.join(tangled)})"
+    )
     for d in defects[:20]:
         print("DEFECT", d)
 

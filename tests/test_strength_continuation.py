@@ -1,6 +1,8 @@
 """Continuation in the density's strength (rho^t, t from 0 to 1): its step control (issue 10:
 better continuation paths, a globalisation that does not waste its Newton steps)."""
 
+import pytest
+
 import otmesh
 from otmesh import densities as D
 
@@ -61,3 +63,35 @@ def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     alone = otmesh.solve(rho, n=(49, 62), domain=domain, nested=False, check=False)
     assert alone.levels[-1].continuation_steps > 0
     assert follower.newton_iterations < alone.iterations
+
+
+def test_continuation_that_reaches_a_tangled_solution_says_so_and_a_finer_grid_converges():
+    # Reliability campaign case 730 (seed 0): a sinusoidal layer of height 455 about 4 cells of a
+    # 100 x 91 grid wide, on a 0.876 x 1.38 torus. The mesh's nodes are xi + grad_h phi (central
+    # differences) and a cell's corner Jacobian mixes the J = I + H_h phi of neighbouring nodes,
+    # so a solution of the grid's equations, J positive definite at every node, can still invert
+    # cells where J changes fast from node to node. Continuation in the strength now asks its
+    # meshes for positive definite J alone and checks the cells of its full-strength solution.
+    # Here it reaches one on every grid, whose mesh inverts cell corners (44 on the finest grid,
+    # measured): no valid mesh solves this grid's equations along the path, and the report says
+    # so, in 17 finest-grid steps (measured; before, the line search cut steps at the cells until
+    # the 200-step budget ran out near full strength).
+    layer = D.sinusoid(455.321, 18.5824, 0.276389, period=0.876127, shift=-0.838623, y0=2.546254)
+    domain = ((-0.838623, 0.037503), (1.855281, 3.237226))
+    with pytest.raises(otmesh.ConvergenceError, match="inverted cell corners") as e:
+        otmesh.solve(layer, n=(100, 91), domain=domain, bc="periodic")
+    m = e.value.result
+    assert m.status == "continuation_failed" and m.iterations < 60
+    assert all(level.tangled_solution > 0 for level in m.levels)
+    # the tangled solution is not what is returned: the returned iterate's cells are all valid
+    assert m.invalid_cells == 0 and m.min_cell_area > 0
+    # twice the nodes per axis resolve the layer: converged and valid. Its coarser grids' paths
+    # end at tangled solutions too, with fewer inverted corners the finer the grid (measured: 36,
+    # 68, 44, 28, 16 on the 26 x 24 to 169 x 153 grids), and the finest grid's end is valid and
+    # kept: the tangling is the grid's resolution of the layer, not the solver's
+    fine = otmesh.solve(layer, n=(200, 182), domain=domain, bc="periodic")
+    assert fine.converged and fine.invalid_cells == 0
+    *coarser, finest = fine.levels
+    assert finest.tangled_solution == 0 and finest.continuation_steps > 0
+    counts = [level.tangled_solution for level in coarser]
+    assert all(c > 0 for c in counts) and counts[-3] > counts[-2] > counts[-1]

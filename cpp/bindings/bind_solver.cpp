@@ -150,6 +150,9 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readonly("seconds", &LevelReport::seconds)
         .def_readonly("converged", &LevelReport::converged)
         .def_readonly("skipped", &LevelReport::skipped)
+        .def_readonly("tangled_solution", &LevelReport::tangled_solution,
+                      "inverted (cell, corner) pairs of the full-strength solution continuation reached and "
+                      "did not keep (0: none reached)")
         .def("__repr__", [](const LevelReport& r) {
             return "LevelReport(nodes=" + otmesh_bind::shape_text(r.nodes) +
                    ", newton_iterations=" + std::to_string(r.newton_iterations) +

@@ -47,6 +47,23 @@ namespace {
 
 constexpr std::size_t kPointwiseParallel = 65536;
 
+/// Every node of x (size() by D) within the box along the axes that are not periodic (to
+/// rounding: a Neumann end's nodes stay on it).
+template <int D>
+bool nodes_in_box(const Grid<D>& g, const Vector& x) {
+    const std::size_t n = x.size() / D;
+    for (int a = 0; a < D; ++a) {
+        const Axis& ax = g.axis(a);
+        if (ax.bc == Boundary::Periodic) continue;
+        const double lo = ax.lo - 1e-12 * ax.length(), hi = ax.hi + 1e-12 * ax.length();
+        for (std::size_t k = 0; k < n; ++k) {
+            const double v = x[k * D + std::size_t(a)];
+            if (!(v >= lo && v <= hi)) return false;
+        }
+    }
+    return true;
+}
+
 template <int D>
 void check_density_values(const MAState<D>& st, std::size_t n) {
     std::size_t bad = 0, first = 0;
@@ -111,10 +128,17 @@ void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>&
     st.positive = not_pd == 0 && std::isfinite(min_det);
     st.min_corner = -1.0;
     st.admissible = false;
+    st.cells_valid = false;
+    st.invalid_corners = 0;
     if (!st.positive) return;
     const CellCheck cells = check_cells(lay, st.x.data());
     st.min_corner = cells.min_corner;
-    st.admissible = cells.invalid == 0 && std::isfinite(cells.min_corner);
+    st.invalid_corners = cells.invalid;
+    st.cells_valid = cells.invalid == 0 && std::isfinite(cells.min_corner);
+    // (relaxed: rho is sampled as on any mesh, but only inside the domain, where a user's
+    // density is defined; a valid mesh is)
+    st.admissible =
+        st.cells_valid || (!require_cells_ && std::isfinite(cells.min_corner) && nodes_in_box(lay.grid(), st.x));
     if (!st.admissible) return;
     if (points_ > 1) {
         evaluate_averaged(gradient, st);

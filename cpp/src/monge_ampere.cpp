@@ -692,7 +692,18 @@ public:
     /// Whether Newton runs inside continuation in the strength: its steps start near a
     /// solution, so the Jacobian is not upwinded far from it (kUpwindAbove), and each step's
     /// model of the density is limited (kDensityTrust).
-    void set_continuation(bool on) { in_continuation_ = on; }
+    /// Its meshes need J positive definite at every node, not valid cells
+    /// (MADiscretization::set_require_cells): the path's full-strength solution is checked
+    /// instead. Measured on the reliability campaign's 3-D case 1 (seed 5, a ring of height 262
+    /// on a 22 x 31 x 19 grid): with valid cells asked for all along, 215 of its 650 Newton steps
+    /// were cut by the cells alone (J positive definite at the full step), 200 of them below
+    /// 1e-3, and continuation stalled near t = 0.94 on all three grids (87 s); relaxed, it
+    /// reached t = 1 on each in 5-6 steps (28 s), at a solution whose mesh has inverted cells.
+    void set_continuation(bool on) {
+        in_continuation_ = on;
+        disc_.set_require_cells(!on);
+        current_ = false;
+    }
 
     int krylov_iterations() const { return krylov_; }
     const MAState<D>& state() const { return st_; }
@@ -1318,6 +1329,14 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 reached = done && tn == 1.0;
             }
             solver.set_continuation(false);
+            if (reached) {
+                // the path's meshes may have invalid cells (set_continuation): its end must not
+                solver.refresh(cphi);
+                if (!solver.state().admissible) {
+                    reached = false;
+                    rep.tangled_solution = solver.state().positive ? solver.state().invalid_corners : 0;
+                }
+            }
             rep.continuation_steps = steps;
             if (reached && (unrepresented || !(last.residual > o.residual))) {
                 phi = cphi;
@@ -1496,6 +1515,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         if (res.status == SolveStatus::Stagnated)
             msg << "; the residual is at the rounding level of this grid (about " << res.rounding_level
                 << "): ask for rtol above it";
+        if (!res.levels.empty() && res.levels.back().tangled_solution > 0)
+            msg << "; continuation in the strength reached a solution of this grid's equations whose mesh has "
+                << res.levels.back().tangled_solution
+                << " inverted cell corners (rho changes faster than this grid resolves: a finer grid or a smoother "
+                   "rho)";
     }
     res.message = msg.str();
     return res;

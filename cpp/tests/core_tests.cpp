@@ -342,9 +342,54 @@ void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string&
     check(off > 1e-3 * big, name + ": unscaled, the density's gradient term adds to it (" + sci(off / big) + ")");
 }
 
+// The mesh's cells are built from central gradients, J from compact second differences: a phi
+// with J positive definite at every node can still invert a corner of a cell. The strict
+// evaluation (plain Newton's) rejects such a state; the relaxed one (continuation's, see
+// MADiscretization::set_require_cells) accepts it and counts the inverted corners. Such a phi
+// is found by scaling random ones to just inside the nodes' positive definite range (on an
+// 8 x 8 torus about 1 draw in 3000 inverts a corner there: measured with the same formulas)
+void relaxed_cells() {
+    const Grid<2> g = make_grid<2>({9, 9}, {Boundary::Periodic, Boundary::Periodic});
+    const ConstantDensity one(1.0);
+    MADiscretization<2> disc(g, one, 1);
+    const std::size_t n = g.size();
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Vector phi(n), scaled(n);
+    MAState<2> st;
+    auto positive_at = [&](double c) {
+        for (std::size_t k = 0; k < n; ++k) scaled[k] = c * phi[k];
+        disc.evaluate(scaled.data(), false, st);
+        return st.positive;
+    };
+    bool found = false;
+    int draws = 0;
+    for (; !found && draws < 100000; ++draws) {
+        for (std::size_t k = 0; k < n; ++k) phi[k] = u(gen);
+        double lo = 0.0, hi = 1e-3;
+        while (positive_at(hi)) hi *= 2.0;
+        for (int it = 0; it < 40; ++it) (positive_at(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+        found = positive_at(0.999 * lo) && !st.cells_valid;
+    }
+    check(found, "relaxed cells: a phi with J positive definite at every node and an inverted cell corner (" +
+                     std::to_string(draws) + " draws)");
+    if (!found) return;
+    check(!st.admissible && st.invalid_corners > 0, "relaxed cells: the strict evaluation rejects it (" +
+                                                        std::to_string(st.invalid_corners) + " inverted corners)");
+    const std::size_t corners = st.invalid_corners;
+    disc.set_require_cells(false);
+    disc.evaluate(scaled.data(), true, st);
+    check(st.admissible && !st.cells_valid && st.invalid_corners == corners && st.rho.size() == n,
+          "relaxed cells: the relaxed evaluation accepts it, with the same inverted corners and rho sampled");
+    disc.set_require_cells(true);
+    disc.evaluate(scaled.data(), true, st);
+    check(!st.admissible, "relaxed cells: strict again, rejected again");
+}
+
 }  // namespace
 
 int main() {
+    relaxed_cells();
     linearised_log_det<2>(make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic}),
                           RingDensity(10.0, 50.0, 0.3, {0.5, 0.6}), "2-D linearisation");
     linearised_log_det<3>(make_grid<3>({9, 8, 7}, {Boundary::Neumann, Boundary::Neumann, Boundary::Periodic}),

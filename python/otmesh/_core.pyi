@@ -323,6 +323,11 @@ class LevelReport:
     def seconds(self) -> float: ...
     @property
     def skipped(self) -> bool: ...
+    @property
+    def tangled_solution(self) -> int:
+        """
+        inverted (cell, corner) pairs of the full-strength solution continuation reached and did not keep (0: none reached)
+        """
 
 class MongeAmpereResult2:
     """

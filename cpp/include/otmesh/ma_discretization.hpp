@@ -43,17 +43,19 @@ namespace otmesh {
 template <int D>
 struct MAState {
     static constexpr int NJ = sym_size(D);
-    Vector x;                 ///< mesh nodes xi + grad_h phi (size() by D).
-    Vector jac;               ///< J = I + H_h phi, packed (size() by NJ).
-    Vector det;               ///< det J.
-    Vector rho;               ///< rho at the nodes (when admissible).
-    Vector grad;              ///< grad rho (size() by D; when admissible and asked for).
-    Vector dcell;             ///< d rho / d J, packed (size() by NJ; with the gradient, m >= 2 only).
-    Vector F;                 ///< residual (after residual()).
-    double min_det = 0.0;     ///< min over nodes of det J.
-    bool positive = false;    ///< J positive definite at every node.
-    double min_corner = 0.0;  ///< min corner Jacobian of the physical cells (when positive).
-    bool admissible = false;  ///< positive and every physical cell valid.
+    Vector x;                         ///< mesh nodes xi + grad_h phi (size() by D).
+    Vector jac;                       ///< J = I + H_h phi, packed (size() by NJ).
+    Vector det;                       ///< det J.
+    Vector rho;                       ///< rho at the nodes (when admissible).
+    Vector grad;                      ///< grad rho (size() by D; when admissible and asked for).
+    Vector dcell;                     ///< d rho / d J, packed (size() by NJ; with the gradient, m >= 2 only).
+    Vector F;                         ///< residual (after residual()).
+    double min_det = 0.0;             ///< min over nodes of det J.
+    bool positive = false;            ///< J positive definite at every node.
+    double min_corner = 0.0;          ///< min corner Jacobian of the physical cells (when positive).
+    bool admissible = false;          ///< positive and (unless relaxed: set_require_cells) every physical cell valid.
+    std::size_t invalid_corners = 0;  ///< (cell, corner) pairs with a corner Jacobian <= 0 (when positive).
+    bool cells_valid = false;         ///< every physical cell valid (when positive).
 };
 
 template <int D>
@@ -96,6 +98,13 @@ public:
     /// derivatives of phi_ref (computed once). Newton's unknown psi stays small, so rounding
     /// (eps |psi| / h^2) does not floor the residual. An empty phi_ref removes the split.
     void set_base(const Vector& phi_ref);
+    /// Whether an admissible state needs every physical cell valid (the default) or only J
+    /// positive definite at every node. The mesh nodes are xi + grad_h phi (central
+    /// differences), the equation's J the compact H_h phi: a cell's corner Jacobian mixes J of
+    /// neighbouring nodes, and may be negative where J changes fast from node to node, though
+    /// every J is positive definite. Continuation in the strength relaxes the cells: its
+    /// intermediate meshes are never returned, and only its full-strength solution must be valid.
+    void set_require_cells(bool on) { require_cells_ = on; }
 
     /// Map, Jacobian and admissibility for phi (psi after set_base); the density is evaluated
     /// only when the state is admissible (with its gradient when `gradient`).
@@ -131,6 +140,7 @@ private:
     Vector xi_;                                 ///< coordinates of the unknowns (size() by D).
     bool any_periodic_ = false;
     int points_ = 1;
+    bool require_cells_ = true;               ///< see set_require_cells.
     Vector offsets_;                          ///< the dual cell's sample offsets s_q (Q by D).
     mutable Vector qx_, qrho_, qgrad_;        ///< sample points, values and gradients (one chunk).
     mutable std::vector<signed char> qsign_;  ///< -1 where a reflection flipped an axis.

@@ -96,6 +96,10 @@ struct LevelReport {
     bool converged = false;      ///< reached its target.
     bool skipped = false;        ///< could not be solved and was dropped from nested iteration.
     int density_points = 1;      ///< how rho was sampled on this grid at the end (see NewtonOptions).
+    /// Continuation in the strength reached full strength at a solution of this grid's equations
+    /// whose mesh has this many inverted (cell, corner) pairs, and it was not kept (0: it did
+    /// not reach one).
+    std::size_t tangled_solution = 0;
 };
 
 template <int D>
