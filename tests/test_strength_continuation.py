@@ -74,8 +74,8 @@ def test_continuation_that_reaches_a_tangled_solution_says_so_and_a_finer_grid_c
     # meshes for positive definite J alone and checks the cells of its full-strength solution.
     # Here it reaches one on every grid, whose mesh inverts cell corners (44 on the finest grid,
     # measured): no valid mesh solves this grid's equations along the path, and the report says
-    # so, in 17 finest-grid steps (measured; before, the line search cut steps at the cells until
-    # the 200-step budget ran out near full strength).
+    # so, in 17 finest-grid steps (measured; before, it failed when the 200-step budget ran out,
+    # docs/guide/failures.md's output then).
     layer = D.sinusoid(455.321, 18.5824, 0.276389, period=0.876127, shift=-0.838623, y0=2.546254)
     domain = ((-0.838623, 0.037503), (1.855281, 3.237226))
     with pytest.raises(otmesh.ConvergenceError, match="inverted cell corners") as e:
