@@ -128,17 +128,15 @@ void MADiscretization<D>::evaluate(const double* phi, bool gradient, MAState<D>&
     st.positive = not_pd == 0 && std::isfinite(min_det);
     st.min_corner = -1.0;
     st.admissible = false;
-    st.cells_valid = false;
     st.invalid_corners = 0;
     if (!st.positive) return;
     const CellCheck cells = check_cells(lay, st.x.data());
     st.min_corner = cells.min_corner;
     st.invalid_corners = cells.invalid;
-    st.cells_valid = cells.invalid == 0 && std::isfinite(cells.min_corner);
     // (relaxed: rho is sampled as on any mesh, but only inside the domain, where a user's
     // density is defined; a valid mesh is)
     st.admissible =
-        st.cells_valid || (!require_cells_ && std::isfinite(cells.min_corner) && nodes_in_box(lay.grid(), st.x));
+        std::isfinite(cells.min_corner) && (cells.invalid == 0 || (!require_cells_ && nodes_in_box(lay.grid(), st.x)));
     if (!st.admissible) return;
     if (points_ > 1) {
         evaluate_averaged(gradient, st);

@@ -1329,13 +1329,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 reached = done && tn == 1.0;
             }
             solver.set_continuation(false);
-            if (reached) {
-                // the path's meshes may have invalid cells (set_continuation): its end must not
-                solver.refresh(cphi);
-                if (!solver.state().admissible) {
-                    reached = false;
-                    rep.tangled_solution = solver.state().positive ? solver.state().invalid_corners : 0;
-                }
+            // the path's meshes may have invalid cells (set_continuation): its end must not (the
+            // solver's state is that of cphi, its last Newton call's)
+            if (reached && solver.state().invalid_corners > 0) {
+                reached = false;
+                rep.tangled_solution = solver.state().invalid_corners;
             }
             rep.continuation_steps = steps;
             if (reached && (unrepresented || !(last.residual > o.residual))) {

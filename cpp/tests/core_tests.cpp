@@ -369,7 +369,7 @@ void relaxed_cells() {
         double lo = 0.0, hi = 1e-3;
         while (positive_at(hi)) hi *= 2.0;
         for (int it = 0; it < 40; ++it) (positive_at(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
-        found = positive_at(0.999 * lo) && !st.cells_valid;
+        found = positive_at(0.999 * lo) && st.invalid_corners > 0;
     }
     check(found, "relaxed cells: a phi with J positive definite at every node and an inverted cell corner (" +
                      std::to_string(draws) + " draws)");
@@ -379,7 +379,7 @@ void relaxed_cells() {
     const std::size_t corners = st.invalid_corners;
     disc.set_require_cells(false);
     disc.evaluate(scaled.data(), true, st);
-    check(st.admissible && !st.cells_valid && st.invalid_corners == corners && st.rho.size() == n,
+    check(st.admissible && st.invalid_corners == corners && st.rho.size() == n,
           "relaxed cells: the relaxed evaluation accepts it, with the same inverted corners and rho sampled");
     disc.set_require_cells(true);
     disc.evaluate(scaled.data(), true, st);

@@ -55,7 +55,6 @@ struct MAState {
     double min_corner = 0.0;          ///< min corner Jacobian of the physical cells (when positive).
     bool admissible = false;          ///< positive and (unless relaxed: set_require_cells) every physical cell valid.
     std::size_t invalid_corners = 0;  ///< (cell, corner) pairs with a corner Jacobian <= 0 (when positive).
-    bool cells_valid = false;         ///< every physical cell valid (when positive).
 };
 
 template <int D>
