@@ -342,6 +342,68 @@ void linearised_log_det(const Grid<D>& g, const Density& rho, const std::string&
     check(off > 1e-3 * big, name + ": unscaled, the density's gradient term adds to it (" + sci(off / big) + ")");
 }
 
+// The Newton operator continuation uses (the exact linearisation: no upwinding, no density
+// scaling) against central differences of F = t log rho_k + log det J - s at phi -/+ eps delta,
+// with rho the means over the nodes' dual cells (points^D samples placed by each node's affine
+// map, so rho_k depends on the node's position and on its J: the operator's b and its
+// second-order coefficient J^-1 + t dcell / rho). F is smooth in phi (the samples move
+// smoothly), so the central difference's error is O(eps^2): relative 3e-10 to 1.2e-8 at
+// eps = 1e-5 h^2 / max|delta| (measured), asserted below 1e-6; without the dcell term the
+// operator is off by 78% (2-D) and 108% (3-D), upwinded by 45-51% (measured). The same check on
+// 3-D campaign case 72 (seed 5) in a debugging build: continuation's operator agrees to 1e-5
+// (one-sided differences at 1e-4 of the step). Returns the nodes whose second-order coefficient
+// is not positive definite: where the mean changes faster with the cell's shape than log det
+// does, the discrete equation is not elliptic there.
+template <int D>
+int linearised_residual_with_means(const Grid<D>& g, const Density& rho, int points, const std::string& name) {
+    const MADiscretization<D> disc(g, rho, points);
+    const std::size_t n = g.size();
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Vector phi(n), delta(n), plus(n), minus(n);
+    const double h = g.axis(0).h();
+    for (std::size_t k = 0; k < n; ++k) {
+        phi[k] = 0.02 * h * h * u(gen);  // |H_h phi| <~ 0.1: J stays positive definite
+        delta[k] = u(gen);
+    }
+    const double t = 0.8, s = 0.3;
+    MAState<D> st, sp, sm;
+    disc.evaluate(phi.data(), true, st);
+    disc.residual(t, s, st);
+    NewtonOperator<D> op;
+    Stencil<D, float> P;
+    disc.linearize(st, t, op, P, false);
+    Vector applied(n);
+    op.apply(delta.data(), applied.data());
+    const double eps = 1e-5 * h * h / max_abs(delta.data(), n);
+    for (std::size_t k = 0; k < n; ++k) {
+        plus[k] = phi[k] + eps * delta[k];
+        minus[k] = phi[k] - eps * delta[k];
+    }
+    disc.evaluate(plus.data(), false, sp);
+    disc.evaluate(minus.data(), false, sm);
+    disc.residual(t, s, sp);
+    disc.residual(t, s, sm);
+    double err = 0.0, big = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double fd = (sp.F[k] - sm.F[k]) / (2.0 * eps);
+        err = std::max(err, std::abs(fd - applied[k]));
+        big = std::max(big, std::abs(applied[k]));
+    }
+    check(st.admissible && sp.admissible && sm.admissible && !st.dcell.empty() && err < 1e-6 * big,
+          name + ": the Newton operator with the dual-cell means against central differences of F (relative " +
+              sci(err / big) + ")");
+    constexpr int NJ = sym_size(D);
+    int indefinite = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        double A[NJ];
+        sym_inverse<D>(st.jac.data() + k * NJ, st.det[k], A);
+        for (int q = 0; q < NJ; ++q) A[q] += t / st.rho[k] * st.dcell[k * NJ + std::size_t(q)];
+        indefinite += sym_positive_definite<D>(A) ? 0 : 1;
+    }
+    return indefinite;
+}
+
 // The mesh's cells are built from central gradients, J from compact second differences: a phi
 // with J positive definite at every node can still invert a corner of a cell. The strict
 // evaluation (plain Newton's) rejects such a state; the relaxed one (continuation's, see
@@ -394,6 +456,25 @@ int main() {
                           RingDensity(10.0, 50.0, 0.3, {0.5, 0.6}), "2-D linearisation");
     linearised_log_det<3>(make_grid<3>({9, 8, 7}, {Boundary::Neumann, Boundary::Neumann, Boundary::Periodic}),
                           RingDensity(10.0, 50.0, 0.3, {0.5, 0.6, 0.7}), "3-D linearisation");
+    // a ring of height 50 about two cells wide (h = 1/16): the means make the equation
+    // non-elliptic at a few nodes near it, even at a map this close to the identity (6 of 204
+    // nodes in 2-D, 2 of 432 in 3-D: measured); five cells wide, or of height 5, at none. The
+    // continuation path in the strength can turn back where such nodes make the Jacobian
+    // singular (README, Method: what stops 3-D cases 72, 57 and 75)
+    const Grid<2> g17 = make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic});
+    const int sharp2 = linearised_residual_with_means<2>(g17, RingDensity(50.0, 400.0, 0.3, {0.5, 0.6}), 5,
+                                                         "2-D linearisation, means, sharp ring");
+    const int wide2 = linearised_residual_with_means<2>(g17, RingDensity(50.0, 25.0, 0.3, {0.5, 0.6}), 5,
+                                                        "2-D linearisation, means, wide ring");
+    const int low2 = linearised_residual_with_means<2>(g17, RingDensity(5.0, 400.0, 0.3, {0.5, 0.6}), 5,
+                                                       "2-D linearisation, means, low ring");
+    const int sharp3 = linearised_residual_with_means<3>(
+        make_grid<3>({9, 8, 7}, {Boundary::Neumann, Boundary::Neumann, Boundary::Periodic}),
+        RingDensity(50.0, 100.0, 0.3, {0.5, 0.6, 0.7}), 3, "3-D linearisation, means, sharp ring");
+    check(sharp2 > 0 && sharp3 > 0 && wide2 == 0 && low2 == 0,
+          "the means' second-order coefficient J^-1 + t dcell / rho: not positive definite at " +
+              std::to_string(sharp2) + " (2-D) and " + std::to_string(sharp3) +
+              " (3-D) nodes next to a sharp ring, at none next to a wide or a low one");
     convex_interpolation();
     cell_quadrature_and_seams();
     galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");
