@@ -73,9 +73,10 @@ def test_continuation_that_reaches_a_tangled_solution_says_so_and_a_finer_grid_c
     # cells where J changes fast from node to node. Continuation in the strength now asks its
     # meshes for positive definite J alone and checks the cells of its full-strength solution.
     # Here it reaches one on every grid, whose mesh inverts cell corners (44 on the finest grid,
-    # measured): no valid mesh solves this grid's equations along the path, and the report says
-    # so, in 17 finest-grid steps (measured; before, it failed when the 200-step budget ran out,
-    # docs/guide/failures.md's output then).
+    # measured), and the report says so, in 17 finest-grid steps (measured; before, it failed when
+    # the 200-step budget ran out, docs/guide/failures.md's output then: the bound 60 is well
+    # below that budget). Whether another, untangled solution of these equations exists is not
+    # known.
     layer = D.sinusoid(455.321, 18.5824, 0.276389, period=0.876127, shift=-0.838623, y0=2.546254)
     domain = ((-0.838623, 0.037503), (1.855281, 3.237226))
     with pytest.raises(otmesh.ConvergenceError, match="inverted cell corners") as e:
@@ -88,7 +89,7 @@ def test_continuation_that_reaches_a_tangled_solution_says_so_and_a_finer_grid_c
     # twice the nodes per axis resolve the layer: converged and valid. Its coarser grids' paths
     # end at tangled solutions too, with fewer inverted corners the finer the grid (measured: 36,
     # 68, 44, 28, 16 on the 26 x 24 to 169 x 153 grids), and the finest grid's end is valid and
-    # kept: the tangling is the grid's resolution of the layer, not the solver's
+    # kept: as far as measured, the tangling comes from how well the grid resolves the layer
     fine = otmesh.solve(layer, n=(200, 182), domain=domain, bc="periodic")
     assert fine.converged and fine.invalid_cells == 0
     *coarser, finest = fine.levels

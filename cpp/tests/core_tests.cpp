@@ -459,8 +459,8 @@ int main() {
     // a ring of height 50 about two cells wide (h = 1/16): the means make the equation
     // non-elliptic at a few nodes near it, even at a map this close to the identity (6 of 204
     // nodes in 2-D, 2 of 432 in 3-D: measured); five cells wide, or of height 5, at none. The
-    // continuation path in the strength can turn back where such nodes make the Jacobian
-    // singular (README, Method: what stops 3-D cases 72, 57 and 75)
+    // continuation path in the strength may turn back where such nodes make the Jacobian
+    // singular (README, Method: what 3-D cases 72, 57 and 75 stall at; not confirmed)
     const Grid<2> g17 = make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic});
     const int sharp2 = linearised_residual_with_means<2>(g17, RingDensity(50.0, 400.0, 0.3, {0.5, 0.6}), 5,
                                                          "2-D linearisation, means, sharp ring");
