@@ -56,7 +56,12 @@ def test_sub_cell_ring_gets_a_mesh_with_auto_sampling():
     assert point.min_cell_area > 0  # but what it returns is a valid mesh, said to be unconverged
     m = otmesh.solve(rho, n=33, domain=UNIT)  # auto: switches to dual-cell means
     assert m.converged and m.residual <= 1e-10
-    assert m.report.levels[-1].density_points == 3
+    # the finest grid's means have sub-cells no longer than those of the 28 x 28 grid before it
+    # (15 points per axis, cells 1/27): at least 15 * 27 / 32 = 12.7 points, so 13 (it took 3
+    # before that rule, and 69 finest-grid Newton steps against 65 now: measured)
+    below, finest = m.report.levels[-2], m.report.levels[-1]
+    assert tuple(below.nodes) == (28, 28) and below.density_points == 15
+    assert finest.density_points == 13
     assert_untangled(m)
     # the ring is centred in the square: the mesh has the square's symmetries (the sample
     # offsets are symmetric too), to the solver's tolerance
@@ -141,14 +146,52 @@ def _dual_cell_means(m, points):
     return total / points**2
 
 
+def _dual_cell_means_per_axis(m, counts):
+    """rho averaged at the midpoints of counts[0] x ... sub-cells of each node's dual cell, in
+    any dimension (numpy, independently of the C++; Neumann ends reflect)."""
+    d = m.dim
+    J = m.jacobian
+    axes = (m.xi, m.eta, m.zeta)[:d]
+    nodes = (m.x, m.y, m.z)[:d]
+    h = [ax[1] - ax[0] for ax in axes]
+    offs = [((np.arange(c) + 0.5) / c - 0.5) * h[a] for a, c in enumerate(counts)]
+    total = np.zeros(m.shape)
+    for s in np.stack(np.meshgrid(*offs, indexing="ij"), -1).reshape(-1, d):
+        p = [nodes[a] + J[..., a, :] @ s for a in range(d)]
+        for a, ax in enumerate(axes):
+            lo, L = ax[0], ax[-1] - ax[0]
+            r = np.mod(p[a] - lo, 2 * L)
+            p[a] = lo + np.where(r > L, 2 * L - r, r)
+        total += m.density(*p)
+    return total / np.prod(counts)
+
+
+def test_beyond_the_sample_budget_the_short_axes_take_fewer_points():
+    # 16 points per axis on 9 x 41 x 9 nodes would be 16^3 = 4096 samples a node, 1.4e7 over the
+    # grid, beyond the 2^22 budget: the long axis (cells 0.1 long, 0.025 across) keeps 16 and the
+    # short ones take the fewest of 16, 14, ... whose sub-cells are no longer, 4 (0.025 / 4 =
+    # 0.1 / 16). rho_h is the mean at those 4 x 16 x 4 points, not at 16^3
+    rho = D.ring(5.0, 20.0, 0.5, centre=(0.1, 2.0, 0.1))
+    m = otmesh.solve(rho, n=(9, 41, 9), domain=((0, 0.2), (0, 4), (0, 0.2)), density_points=16)
+    assert m.converged and m.report.density_points == 16
+    assert np.max(np.abs(m.report.rho_h / _dual_cell_means_per_axis(m, (4, 16, 4)) - 1)) < 1e-12
+    assert np.max(np.abs(m.report.rho_h / _dual_cell_means_per_axis(m, (16, 16, 16)) - 1)) > 1e-9
+    # within the budget (8^3 samples a node: 1.5e6) every axis keeps its points
+    m8 = otmesh.solve(rho, n=(9, 41, 9), domain=((0, 0.2), (0, 4), (0, 0.2)), density_points=8)
+    assert np.max(np.abs(m8.report.rho_h / _dual_cell_means_per_axis(m8, (8, 8, 8)) - 1)) < 1e-12
+
+
 @pytest.mark.parametrize("case", ["neumann ring", "periodic shock"])
 def test_rho_h_is_the_dual_cell_mean_and_the_residual_is_the_meshs(case):
     if case == "neumann ring":
         m = otmesh.solve(_narrow_ring(33), n=33, domain=UNIT)
     else:
         m = otmesh.solve(D.linear_shock(10, 20, (1, 2)), n=(33, 25), bc="periodic", density_points=3)
-    assert m.report.density_points == 3
-    means = _dual_cell_means(m, 3)
+    # (auto sampling takes 13 points per axis on the ring's finest grid: see
+    # test_sub_cell_ring_gets_a_mesh_with_auto_sampling)
+    p = m.report.density_points
+    assert p == (13 if case == "neumann ring" else 3)
+    means = _dual_cell_means(m, p)
     assert np.max(np.abs(m.report.rho_h / means - 1)) < 1e-12
     # the report's residual is that of rho_h det J = theta_h on the returned mesh
     F = np.log(means) + np.log(np.linalg.det(m.jacobian)) - np.log(m.theta_h)

@@ -22,6 +22,23 @@ MADiscretization<D>::MADiscretization(const Grid<D>& grid, const Density& densit
 }
 
 template <int D>
+std::array<int, D> dual_cell_points(const Grid<D>& grid, int points) {
+    std::array<int, D> m{};
+    m.fill(points);
+    if (double(grid.size()) * std::pow(double(points), D) <= kDensitySampleBudget) return m;
+    double hmax = 0.0;
+    for (int a = 0; a < D; ++a) hmax = std::max(hmax, grid.axis(a).h());
+    for (int a = 0; a < D; ++a) {
+        // (the small allowance keeps cubic cells at m on every axis despite rounding)
+        const double need = points * grid.axis(a).h() / hmax - 1e-9;
+        int ma = points;  // m, m - 2, ...: the sequence auto sampling tries, of m's parity
+        while (ma - 2 >= std::min(points, 3) && ma - 2 >= need) ma -= 2;
+        m[std::size_t(a)] = ma;
+    }
+    return m;
+}
+
+template <int D>
 void MADiscretization<D>::set_points(int points) {
     if (points < 1 || points > 16)
         throw std::invalid_argument("density points per axis must be in [1, 16], got " + std::to_string(points));
@@ -29,15 +46,17 @@ void MADiscretization<D>::set_points(int points) {
     points_ = points;
     offsets_.clear();
     if (points_ > 1) {
+        const std::array<int, D> m = dual_cell_points(grid, points_);
         std::size_t Q = 1;
-        for (int a = 0; a < D; ++a) Q *= std::size_t(points_);
+        for (int a = 0; a < D; ++a) Q *= std::size_t(m[std::size_t(a)]);
         offsets_.resize(Q * D);
         for (std::size_t q = 0; q < Q; ++q) {
             std::size_t r = q;
             for (int a = D - 1; a >= 0; --a) {
-                const int i = int(r % std::size_t(points_));
-                r /= std::size_t(points_);
-                offsets_[q * D + std::size_t(a)] = grid.axis(a).h() * ((i + 0.5) / points_ - 0.5);
+                const int ma = m[std::size_t(a)];
+                const int i = int(r % std::size_t(ma));
+                r /= std::size_t(ma);
+                offsets_[q * D + std::size_t(a)] = grid.axis(a).h() * ((i + 0.5) / ma - 0.5);
             }
         }
     }
@@ -507,5 +526,7 @@ template struct MAState<2>;
 template struct MAState<3>;
 template class MADiscretization<2>;
 template class MADiscretization<3>;
+template std::array<int, 2> dual_cell_points<2>(const Grid<2>&, int);
+template std::array<int, 3> dual_cell_points<3>(const Grid<3>&, int);
 
 }  // namespace otmesh

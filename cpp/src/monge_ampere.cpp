@@ -119,6 +119,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// The longest cell side of g.
+template <int D>
+double longest_h(const Grid<D>& g) {
+    double h = 0.0;
+    for (int a = 0; a < D; ++a) h = std::max(h, g.axis(a).h());
+    return h;
+}
+
 /// Below this max |F| Newton is in its quadratic regime: a stall there is rounding, and
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
@@ -131,11 +139,12 @@ constexpr int kAutoDensityPoints = 3;
 /// narrower than its sub-cells, h / points, and the discrete problem of an aliased mean may have
 /// no solution continuation reaches). Measured on the reliability campaign (1000 cases, n <= 129):
 /// converged 956 with 3 points always, 973 with at most 7, 974 with 9, 980 with 15. At most 15
-/// (density_points' limit is 16), and at most kMaxDensitySamples samples per evaluation over
+/// (density_points' limit is 16), and at most kDensitySampleBudget samples per evaluation over
 /// the grid (coarse grids, where a cold start meets the feature on uniform cells, take many; a
-/// 257^2 grid 7 per axis; a 3-D grid of 33^3 nodes 3).
+/// 257^2 grid 7 per axis; a 3-D grid of 33^3 nodes 3), counted as dual_cell_points samples (so
+/// on long cells more along their long axis: the 3-D campaign's cases 72, 57 and 75, on a
+/// 19 x 29 x 31 grid of cells 38-62 times longer along y than across, 15 there and 3 across).
 constexpr int kMaxAutoDensityPoints = 15;
-constexpr double kMaxDensitySamples = 4194304.0;  // 2^22
 /// Auto sampling averages rho on a grid whose start mesh has its dual-cell means and node values
 /// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
 /// within a cell, the point values no longer stand for it).
@@ -886,6 +895,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // rho jumps across a periodic seam (see kMeshMassGap)
     const bool seam_jump = opt.density_points == 0 && !seam_jumps<D>(grid, rho).empty();
     int coarser_points = 1;  // how the last grid that converged sampled rho at its end
+    // the sub-cells' length along the longest cell axis of that grid's means (inf: node values)
+    double coarser_sub_cell = INFINITY;
     MongeAmpereResult<D> res;
     res.grid = grid;
     Vector phi;
@@ -962,10 +973,17 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         auto means = [&](const Vector& at) {
             if (means_points == 0) {
                 int most = kAutoDensityPoints;  // (the most this grid affords)
-                while (most + 2 <= kMaxAutoDensityPoints &&
-                       double(g.size()) * std::pow(double(most + 2), D) <= kMaxDensitySamples)
-                    most += 2;
-                means_points = solver.converged_points(at, kAutoDensityPoints, most, kResolvedGap);
+                auto samples = [&](int p) {
+                    double q = 1.0;
+                    for (int m : dual_cell_points(g, p)) q *= m;
+                    return double(g.size()) * q;
+                };
+                while (most + 2 <= kMaxAutoDensityPoints && samples(most + 2) <= kDensitySampleBudget) most += 2;
+                // no sub-cells longer than the coarser grid's means had (a finer grid's must not
+                // sample coarser than it)
+                int first = kAutoDensityPoints;
+                while (first + 2 <= most && longest_h(g) / first > coarser_sub_cell * (1.0 + 1e-9)) first += 2;
+                means_points = solver.converged_points(at, first, most, kResolvedGap);
             }
             return means_points;
         };
@@ -1479,6 +1497,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         res.levels.push_back(rep);
         have_guess = true;
         coarser_points = rep.density_points;
+        coarser_sub_cell = rep.density_points > 1 ? longest_h(g) / rep.density_points : INFINITY;
         if (!is_inserted[std::size_t(l)]) inserted = 0;
         if (finest) {
             res.status = o.status;

@@ -404,6 +404,36 @@ int linearised_residual_with_means(const Grid<D>& g, const Density& rho, int poi
     return indefinite;
 }
 
+/// The dual-cell mean's sub-cells per axis (dual_cell_points): m on every axis while the grid's
+/// m^D samples a node fit the budget; beyond it, on long cells, m along the long axis only, and
+/// no shorter axis' sub-cells longer than the long axis' ones.
+void dual_cell_sub_cells() {
+    const auto cube =
+        dual_cell_points<3>(make_grid<3>({9, 9, 9}, {Boundary::Neumann, Boundary::Neumann, Boundary::Neumann}, 0.1), 7);
+    check(cube == std::array<int, 3>{7, 7, 7}, "dual-cell sub-cells: 7 per axis on cubic cells");
+    // cells 0.28 long along y and 0.0074, 0.0045 across (the 3-D campaign's case 72)
+    std::array<Axis, 3> axes{Axis(19, 0.0, 0.133, Boundary::Neumann), Axis(29, 0.0, 7.87, Boundary::Neumann),
+                             Axis(31, 0.0, 0.136, Boundary::Neumann)};
+    const Grid<3> slab(axes);
+    check(dual_cell_points<3>(slab, 5) == std::array<int, 3>{5, 5, 5},
+          "dual-cell sub-cells: 5 per axis on long cells, within the budget (2.1e6 samples)");
+    const auto m = dual_cell_points<3>(slab, 13);
+    check(m == std::array<int, 3>{3, 13, 3},
+          "dual-cell sub-cells: 3 x 13 x 3 on cells 38-62 times longer along y, beyond the budget");
+    bool no_longer = true;
+    for (int p = 1; p <= 16; ++p) {
+        const auto q = dual_cell_points<3>(slab, p);
+        for (int a = 0; a < 3; ++a) {
+            const int qa = q[std::size_t(a)];
+            no_longer = no_longer && qa <= p && qa >= std::min(p, 3) && (p - qa) % 2 == 0 &&
+                        (qa == p || slab.axis(a).h() / qa <= slab.axis(1).h() / p);
+        }
+    }
+    check(no_longer, "dual-cell sub-cells: m, m - 2, ... >= min(m, 3) per axis, none longer than the long axis'");
+    const auto pair = dual_cell_points<2>(make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic}), 2);
+    check(pair == std::array<int, 2>{2, 2}, "dual-cell sub-cells: 2 stays 2 on every axis");
+}
+
 // The mesh's cells are built from central gradients, J from compact second differences: a phi
 // with J positive definite at every node can still invert a corner of a cell. The strict
 // evaluation (plain Newton's) rejects such a state; the relaxed one (continuation's, see
@@ -476,6 +506,7 @@ int main() {
               std::to_string(sharp2) + " (2-D) and " + std::to_string(sharp3) +
               " (3-D) nodes next to a sharp ring, at none next to a wide or a low one");
     convex_interpolation();
+    dual_cell_sub_cells();
     cell_quadrature_and_seams();
     galerkin_against_dense<2>(make_grid<2>({9, 8}, {Boundary::Neumann, Boundary::Periodic}), "2-D galerkin");
     galerkin_against_dense<3>(make_grid<3>({7, 6, 9}, {Boundary::Periodic, Boundary::Neumann, Boundary::Neumann}),

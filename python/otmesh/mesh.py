@@ -388,7 +388,8 @@ class SolveReport:
         previous solves' meshes (:class:`otmesh.MongeAmpereSolver`).
     density_points : int
         How the finest grid sampled rho: 1 at the nodes (the paper's discretisation), m >= 2 as
-        its mean over each node's dual cell at m^d points (see :func:`otmesh.solve`).
+        its mean over each node's dual cell at m points per axis (beyond 2^22 samples over
+        the grid, fewer along the shorter cell axes; see :func:`otmesh.solve`).
     rho_h : numpy.ndarray or None
         rho as the finest grid sampled it at the returned mesh (node values or dual-cell means),
         shape of the grid: the discrete equation is rho_h det(I + H_h phi) = theta_h.

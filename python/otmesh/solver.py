@@ -307,7 +307,9 @@ def solve(
         How the equation samples rho at a node. 1: rho(x) at the node (the paper's
         discretisation). m >= 2: the mean of rho over the node's physical dual cell (the image of
         the computational cell [-h/2, h/2]^d under the node's affine map, at its m^d sub-cell
-        midpoints), so that a feature narrower than the cells still reaches the nodes whose cells
+        midpoints; where that exceeds 2^22 samples over the grid, m along the longest cell axis
+        and along a shorter one the fewest of m, m - 2, ..., at least 3, whose sub-cells are no
+        longer), so that a feature narrower than the cells still reaches the nodes whose cells
         it crosses; it differs from the node value by O(h^2) where rho is resolved, and the
         scheme stays second order. None (default, auto): the mean on a grid started from the
         identity whose mesh does not resolve rho (mean and node value more than 5% apart
@@ -315,9 +317,10 @@ def solve(
         Newton converges fast with them (and where the coarser grid predicts them resolved),
         else the mean; the other sampling if Newton with the first fails (node values that
         fail after a coarser grid that needed the mean give way to it at once, before a grid
-        is inserted). The mean takes 3, 5,
-        ... up to 15 points per axis, the first whose mean is within 5% of the next one's on
-        the grid's start mesh (at most 2^22 samples over the grid);
+        is inserted). The mean takes 3, 5, ... up to 15 points per axis (along the longest
+        cell axis), the first whose mean is within 5% of the next one's on the grid's start
+        mesh, and on a grid after a coarser one that averaged at least as many as keep its
+        sub-cells no longer than that grid's (at most 2^22 samples over the grid);
         ``report.levels[i].density_points`` says which each grid used. Fix it for a
         convergence study, so that every n solves the same scheme.
 

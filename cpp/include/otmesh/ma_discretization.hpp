@@ -15,8 +15,10 @@
 /// the exact derivative of F, so Newton converges quadratically.
 ///
 /// With `points` = m >= 2, rho(xi + grad_h phi) is replaced by rho's mean over the node's
-/// physical dual cell, approximated by the node's affine map: the m^D midpoints s_q of the
-/// sub-cells of the computational dual cell prod_a [-h_a / 2, h_a / 2] are mapped to
+/// physical dual cell, approximated by the node's affine map: the midpoints s_q of the
+/// m_1 x ... x m_D sub-cells of the computational dual cell prod_a [-h_a / 2, h_a / 2]
+/// (dual_cell_points: m^D, or beyond a budget of samples fewer along the shorter cell axes)
+/// are mapped to
 /// x + J s_q and rho is averaged there (Neumann ends reflect the points into the box, the
 /// even extension that the ghost nodes imply; periodic axes wrap them). A feature narrower than
 /// the cells then still reaches every node whose cell it crosses (with point values only the
@@ -78,16 +80,35 @@ private:
     std::array<Vector, D> b_;   ///< components of b.
 };
 
+/// Samples of rho per evaluation over a grid that the dual-cell means keep to where they can
+/// (2^22: 32 MiB of points in 3-D; auto sampling's limit, and dual_cell_points').
+constexpr double kDensitySampleBudget = 4194304.0;
+
+/// Sub-cells per axis of the dual-cell mean with `points` = m (m >= 1): m on every axis where
+/// the grid's m^D samples a node fit kDensitySampleBudget; beyond it, m along the grid's longest
+/// cell axis, and along a shorter one the fewest of m, m - 2, ... (m's parity, as auto
+/// sampling's 3, 5, ...) whose sub-cells, h_a / m_a, are no longer than the longest axis'
+/// h_max / m, never fewer than min(m, 3). Why: the midpoint rule aliases a feature narrower than
+/// a sub-cell, and on long cells it needs short sub-cells along their long axis only. Measured
+/// on the 3-D reliability campaign (seed 5, n = 17-32): its failures 72, 57 and 75, on cells
+/// 38-70 times longer along one axis than across, converge with 13 points per axis (116, 8 and
+/// 21 finest-grid steps) and fail with the 5 or 7 that 13^3 samples a node left affordable;
+/// with fewer sub-cells along the short axes on every grid, not only beyond the budget, the
+/// 2-D campaign (seed 0) lost 6 of its 995 converged cases.
+template <int D>
+std::array<int, D> dual_cell_points(const Grid<D>& grid, int points);
+
 template <int D>
 class MADiscretization {
 public:
     static constexpr int NJ = sym_size(D);
     /// rho sampled at the nodes (points = 1) or averaged over each node's dual cell at
-    /// points^D points (points >= 2).
+    /// dual_cell_points(grid, points) points per axis (points >= 2).
     MADiscretization(const Grid<D>& grid, const Density& density, int points = 1);
 
     const Grid<D>& grid() const { return layout_->grid(); }
-    /// Points per axis at which rho is sampled over a node's dual cell (1: at the node).
+    /// Points per axis at which rho is sampled over a node's dual cell (1: at the node); along
+    /// the longest cell axis, where dual_cell_points takes fewer along the others.
     int points() const { return points_; }
     /// Change how rho is sampled (states evaluated before describe the old discretisation).
     void set_points(int points);

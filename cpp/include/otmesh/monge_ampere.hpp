@@ -47,7 +47,9 @@ struct NewtonOptions {
                                         ///< earlier, at a tenth of the residual the next grid is
                                         ///< predicted to start from, when that is larger.
     int density_points = 0;             ///< rho at the nodes (1) or its mean over each node's dual cell
-                                        ///< at density_points^D points (>= 2; MADiscretization);
+                                        ///< at density_points^D points (>= 2; beyond 2^22 samples
+                                        ///< a grid, fewer along the shorter cell axes:
+                                        ///< dual_cell_points; MADiscretization);
                                         ///< 0 (auto): the mean on a grid started from the identity
                                         ///< whose mesh does not resolve rho (means and node values
                                         ///< more than 5% apart somewhere); on a grid started from a
