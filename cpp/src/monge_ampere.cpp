@@ -142,8 +142,8 @@ constexpr int kAutoDensityPoints = 3;
 /// (density_points' limit is 16), and at most kDensitySampleBudget samples per evaluation over
 /// the grid (coarse grids, where a cold start meets the feature on uniform cells, take many; a
 /// 257^2 grid 7 per axis; a 3-D grid of 33^3 nodes 3), counted as dual_cell_points samples (so
-/// on long cells more along their long axis: the 3-D campaign's cases 72, 57 and 75, on a
-/// 19 x 29 x 31 grid of cells 38-62 times longer along y than across, 15 there and 3 across).
+/// on long cells more along their long axis: the 3-D campaign's case 57, on 32 x 21 x 28 nodes
+/// of cells 0.0091 x 0.295 x 0.023, takes 15 along y and 3 across, where 15^3 did not fit).
 constexpr int kMaxAutoDensityPoints = 15;
 /// Auto sampling averages rho on a grid whose start mesh has its dual-cell means and node values
 /// of rho more than this apart (max |log(mean / value)|; 5%: the density varies that much
