@@ -123,45 +123,26 @@ def test_bad_density_points(bad):
         otmesh.solve(D.constant(), n=9, density_points=bad)
 
 
-def _dual_cell_means(m, points):
-    """rho averaged at the points^2 sub-cell midpoints of each node's dual cell, mapped by the
-    node's J (numpy, independently of the C++): Neumann ends reflect, periodic axes wrap."""
-    J = m.jacobian
-    h = [ax[1] - ax[0] for ax in (m.xi, m.eta)]
-    box = [(ax[0], ax[-1]) for ax in (m.xi, m.eta)]
-    offs = (np.arange(points) + 0.5) / points - 0.5
-    total = np.zeros(m.x.shape)
-    for si in offs:
-        for sj in offs:
-            s = np.array([si * h[0], sj * h[1]])
-            p = [m.x + J[..., 0, :] @ s, m.y + J[..., 1, :] @ s]
-            for a, (lo, hi) in enumerate(box):
-                L = hi - lo
-                if m.bc[a] == "periodic":
-                    p[a] = lo + np.mod(p[a] - lo, L)
-                else:
-                    r = np.mod(p[a] - lo, 2 * L)
-                    p[a] = lo + np.where(r > L, 2 * L - r, r)
-            total += m.density(*p)
-    return total / points**2
-
-
-def _dual_cell_means_per_axis(m, counts):
-    """rho averaged at the midpoints of counts[0] x ... sub-cells of each node's dual cell, in
-    any dimension (numpy, independently of the C++; Neumann ends reflect)."""
+def _dual_cell_means(m, counts):
+    """rho averaged at the midpoints of counts[0] x ... x counts[d - 1] sub-cells of each node's
+    dual cell (an int: that many on every axis), mapped by the node's J (numpy, independently of
+    the C++; any dimension): Neumann ends reflect, periodic axes wrap."""
     d = m.dim
+    counts = (counts,) * d if isinstance(counts, int) else tuple(counts)
     J = m.jacobian
-    axes = (m.xi, m.eta, m.zeta)[:d]
-    nodes = (m.x, m.y, m.z)[:d]
-    h = [ax[1] - ax[0] for ax in axes]
-    offs = [((np.arange(c) + 0.5) / c - 0.5) * h[a] for a, c in enumerate(counts)]
+    axes = [getattr(m, name) for name in ("xi", "eta", "zeta")[:d]]
+    nodes = [getattr(m, name) for name in ("x", "y", "z")[:d]]
+    offs = [((np.arange(c) + 0.5) / c - 0.5) * (ax[1] - ax[0]) for ax, c in zip(axes, counts)]
     total = np.zeros(m.shape)
     for s in np.stack(np.meshgrid(*offs, indexing="ij"), -1).reshape(-1, d):
         p = [nodes[a] + J[..., a, :] @ s for a in range(d)]
         for a, ax in enumerate(axes):
             lo, L = ax[0], ax[-1] - ax[0]
-            r = np.mod(p[a] - lo, 2 * L)
-            p[a] = lo + np.where(r > L, 2 * L - r, r)
+            if m.bc[a] == "periodic":
+                p[a] = lo + np.mod(p[a] - lo, L)
+            else:
+                r = np.mod(p[a] - lo, 2 * L)
+                p[a] = lo + np.where(r > L, 2 * L - r, r)
         total += m.density(*p)
     return total / np.prod(counts)
 
@@ -174,11 +155,13 @@ def test_beyond_the_sample_budget_the_short_axes_take_fewer_points():
     rho = D.ring(5.0, 20.0, 0.5, centre=(0.1, 2.0, 0.1))
     m = otmesh.solve(rho, n=(9, 41, 9), domain=((0, 0.2), (0, 4), (0, 0.2)), density_points=16)
     assert m.converged and m.report.density_points == 16
-    assert np.max(np.abs(m.report.rho_h / _dual_cell_means_per_axis(m, (4, 16, 4)) - 1)) < 1e-12
-    assert np.max(np.abs(m.report.rho_h / _dual_cell_means_per_axis(m, (16, 16, 16)) - 1)) > 1e-9
-    # within the budget (8^3 samples a node: 1.5e6) every axis keeps its points
+    assert np.max(np.abs(m.report.rho_h / _dual_cell_means(m, (4, 16, 4)) - 1)) < 1e-12
+    # the 16^3 rule differs from it by the midpoint rule's error across, (0.025 / 4)^2 / 24 of
+    # rho'' / rho against 16's (1.4e-4 measured): far above the 1e-12 rounding of the check above
+    assert np.max(np.abs(m.report.rho_h / _dual_cell_means(m, (16, 16, 16)) - 1)) > 1e-6
+    # within the budget (8^3 samples a node: 1.7e6) every axis keeps its points
     m8 = otmesh.solve(rho, n=(9, 41, 9), domain=((0, 0.2), (0, 4), (0, 0.2)), density_points=8)
-    assert np.max(np.abs(m8.report.rho_h / _dual_cell_means_per_axis(m8, (8, 8, 8)) - 1)) < 1e-12
+    assert np.max(np.abs(m8.report.rho_h / _dual_cell_means(m8, (8, 8, 8)) - 1)) < 1e-12
 
 
 @pytest.mark.parametrize("case", ["neumann ring", "periodic shock"])

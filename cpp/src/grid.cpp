@@ -1,5 +1,6 @@
 #include "otmesh/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,6 +66,13 @@ std::size_t Grid<D>::cells() const {
     std::size_t s = 1;
     for (const Axis& a : axes) s *= std::size_t(a.n - 1);
     return s;
+}
+
+template <int D>
+double Grid<D>::longest_h() const {
+    double h = 0.0;
+    for (const Axis& ax : axes) h = std::max(h, ax.h());
+    return h;
 }
 
 template <int D>

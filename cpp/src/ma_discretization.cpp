@@ -26,8 +26,7 @@ std::array<int, D> dual_cell_points(const Grid<D>& grid, int points) {
     std::array<int, D> m{};
     m.fill(points);
     if (double(grid.size()) * std::pow(double(points), D) <= kDensitySampleBudget) return m;
-    double hmax = 0.0;
-    for (int a = 0; a < D; ++a) hmax = std::max(hmax, grid.axis(a).h());
+    const double hmax = grid.longest_h();
     for (int a = 0; a < D; ++a) {
         // (the small allowance keeps cubic cells at m on every axis despite rounding)
         const double need = points * grid.axis(a).h() / hmax - 1e-9;

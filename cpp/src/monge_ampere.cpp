@@ -119,14 +119,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The longest cell side of g.
-template <int D>
-double longest_h(const Grid<D>& g) {
-    double h = 0.0;
-    for (int a = 0; a < D; ++a) h = std::max(h, g.axis(a).h());
-    return h;
-}
-
 /// Below this max |F| Newton is in its quadratic regime: a stall there is rounding, and
 /// continuation (which restarts from the identity) cannot help.
 constexpr double kNearSolution = 1e-6;
@@ -982,7 +974,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 // no sub-cells longer than the coarser grid's means had (a finer grid's must not
                 // sample coarser than it)
                 int first = kAutoDensityPoints;
-                while (first + 2 <= most && longest_h(g) / first > coarser_sub_cell * (1.0 + 1e-9)) first += 2;
+                while (first + 2 <= most && g.longest_h() / first > coarser_sub_cell * (1.0 + 1e-9)) first += 2;
                 means_points = solver.converged_points(at, first, most, kResolvedGap);
             }
             return means_points;
@@ -1497,7 +1489,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         res.levels.push_back(rep);
         have_guess = true;
         coarser_points = rep.density_points;
-        coarser_sub_cell = rep.density_points > 1 ? longest_h(g) / rep.density_points : INFINITY;
+        coarser_sub_cell = rep.density_points > 1 ? g.longest_h() / rep.density_points : INFINITY;
         if (!is_inserted[std::size_t(l)]) inserted = 0;
         if (finest) {
             res.status = o.status;

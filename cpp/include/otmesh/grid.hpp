@@ -82,6 +82,8 @@ struct Grid {
     std::size_t cells() const;
     /// Measure (length, area or volume) of the domain.
     double volume() const;
+    /// The longest cell side (the largest of the axes' h).
+    double longest_h() const;
     /// Quadrature weights of the unknowns: the tensor product of the axes' trapezoid weights.
     /// They sum to the measure of the domain.
     Vector weights() const;

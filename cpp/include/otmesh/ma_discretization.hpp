@@ -81,7 +81,8 @@ private:
 };
 
 /// Samples of rho per evaluation over a grid that the dual-cell means keep to where they can
-/// (2^22: 32 MiB of points in 3-D; auto sampling's limit, and dual_cell_points').
+/// (2^22; a cost bound: the samples are evaluated in chunks of nodes, so memory does not grow
+/// with it). Auto sampling's limit, and dual_cell_points'.
 constexpr double kDensitySampleBudget = 4194304.0;
 
 /// Sub-cells per axis of the dual-cell mean with `points` = m (m >= 1): m on every axis where
