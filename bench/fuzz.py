@@ -127,6 +127,7 @@ def main(argv=None):
     p.add_argument("--min-n-3d", type=int, default=9, help="smallest nodes per axis of the 3-D cases")
     p.add_argument("--density-points", type=int, default=None, help="density_points of otmesh.solve (default: auto)")
     p.add_argument("--only", type=int, nargs="*", help="run only these case numbers (drawn as usual)")
+    p.add_argument("--csv", help="also write one line per case to this file (to compare two runs case by case)")
     a = p.parse_args(argv)
     rng = np.random.default_rng(a.seed)
     counts = {"converged": 0, "ConvergenceError": 0, "defect": 0, "crash": 0}
@@ -160,6 +161,11 @@ def main(argv=None):
         # continuation reached a solution of the finest grid's equations whose mesh is tangled
         tangled = m.report.levels[-1].tangled_solution if m is not None and m.report.levels else 0
         rows.append((seconds, residual, steps, status, i, desc, theta_off, tangled))
+    if a.csv:
+        with open(a.csv, "w") as f:
+            f.write("case,status,finest_steps,seconds,residual,theta_off,tangled\n")
+            for seconds, residual, steps, status, i, _, theta_off, tangled in sorted(rows, key=lambda r: r[4]):
+                f.write(f"{i},{status},{steps},{seconds:.3f},{residual:.3g},{theta_off:.3g},{tangled}\n")
     total = len(rows)
     print(
         f"# otmesh {otmesh.__version__}: {total} random cases ({a.dim3:.0%} 3-D), seed {a.seed}, "

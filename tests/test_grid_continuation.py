@@ -114,6 +114,28 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
     assert m.iterations < 30
 
 
+def test_steps_that_invert_cells_however_short_are_a_stall():
+    # Reliability campaign case 975 (seed 0): a ring of height 336 and radius 0.059 on a 0.336 x
+    # 8.17 box with 109 x 41 nodes, its whole extent along y within a cell or two. From the 92 x
+    # 34 grid's mesh, the finest grid's first Newton steps (the means) were cut by inverting
+    # cells alone, never by the decrease test, down to 3.6e-6 of the step with max|F| at 4.57:
+    # 12 steps, then 24 with node values and 3 with the means from their mesh (39, measured).
+    # Three steps in a row cut below 1/32 are a stall whatever cut them: the means' call ends
+    # after 6, and the same node values and means follow (33, measured)
+    rho = otmesh.densities.ring(
+        335.8448254315348, 185.01575908814766, 0.05935053654068968, centre=(-1.6264156592954637, 2.3262236824152343)
+    )
+    domain = ((-1.8434308489251636, -1.5075400149242415), (1.429428254034657, 9.598646188920466))
+    m = otmesh.solve(rho, n=(109, 41), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert m.levels[-1].continuation_steps == 0
+    # the history: the means' start and the max|F| after each of their 6 steps (4.58 ... 4.57),
+    # then the node values' start, the same mesh sampled at the nodes (4.58 again: the two
+    # samplings agree there to 1e-3, measured), where the means' 12 steps had been before
+    assert abs(m.history[7] - m.history[0]) < 0.01 * m.history[0]
+    assert m.iterations <= 33
+
+
 # Reliability campaign case 1: a front of height 65 and width ~1/53 on a 2.88 x 0.225 box with
 # 17 x 26 nodes, so 16 x 25 cells 18 times longer than wide: one grid, nothing coarser in nested
 # iteration (it stops at 16 cells). Plain Newton from the identity fails there, and continuation

@@ -236,9 +236,14 @@ constexpr double kNestedFraction = 0.1;
 /// 32 -> 26, 833 31 -> 27, none slower).
 constexpr double kCrawlingStep = 0.25;
 
-/// Newton stalls when kStalledSteps steps in a row are cut by the decrease test below kStalledStep
-/// (measured on the reliability campaign: the means of rho at a sub-cell front, 11 steps at
-/// 1e-2..1e-6 of the step moving max |F| from 0.072 to 0.071; node values then converged in 5).
+/// Newton stalls when kStalledSteps steps in a row are cut by the line search below kStalledStep,
+/// by the decrease test or by the cells' validity (measured on the reliability campaign: the means
+/// of rho at a sub-cell front, 11 steps at 1e-2..1e-6 of the step moving max |F| from 0.072 to
+/// 0.071; node values then converged in 5. Seed 0's case 975, a ring of height 336 on a 0.336 x
+/// 8.17 box: the means' first 12 steps on its 109 x 41 grid, from the 92 x 34 grid's mesh, were
+/// cut by inverting cells alone, down to 3.6e-6 of the step, max |F| 4.58 -> 4.57; counted as a
+/// stall, they end after 6 and the finest grid converges in 33 steps instead of 39. Campaigns
+/// seed 0 (2-D) and seed 5 (3-D): no other case changed.)
 constexpr double kStalledStep = 1.0 / 32.0;
 constexpr int kStalledSteps = 3;
 
@@ -392,7 +397,7 @@ public:
         Vector rhs(n + 1), z(n + 1);
         Vector trial_phi(n), delta(n);
         double fprev = INFINITY;
-        int stalled = 0;  // consecutive steps the decrease test cut below kStalledStep
+        int stalled = 0;  // consecutive steps the line search cut below kStalledStep
         int slow = 0;     // consecutive full steps that halved neither norm below kSlowBelow
         for (int it = 0;; ++it) {
             const double fmax = max_abs(st_.F), f2 = norm2(st_.F);
@@ -471,8 +476,9 @@ public:
             const double dsigma = z[n];
             // --- line search: admissible (untangled) and sufficient decrease of ||F||_2
             const double amax = disc_.max_admissible_step(st_, delta.data());
-            double alpha = amax > 1.0 ? 1.0 : 0.9 * amax;
-            bool accepted = false, no_decrease = false;
+            const double first_alpha = amax > 1.0 ? 1.0 : 0.9 * amax;
+            double alpha = first_alpha;
+            bool accepted = false;
             while (alpha >= opt_.min_step) {
 #pragma omp parallel for schedule(static) if (nn > 32768)
                 for (std::ptrdiff_t k = 0; k < nn; ++k)
@@ -484,15 +490,16 @@ public:
                         accepted = true;
                         break;
                     }
-                    no_decrease = true;
                 }
                 alpha *= 0.5;
             }
             ++out.iterations;
-            // a step the decrease test cut below kStalledStep moves phi by next to nothing: a few
-            // in a row are a stall (the residual is not smooth enough there for Newton's model),
-            // not a slow start
-            stalled = accepted && no_decrease && alpha < kStalledStep ? stalled + 1 : 0;
+            // a step the line search cut below kStalledStep moves phi by next to nothing: a few
+            // in a row are a stall (the residual is not smooth enough there for Newton's model,
+            // or its steps invert cells however short), not a slow start. (Steps at 0.9 of the
+            // admissible step, not cut, are the crawl of a start far from the solution, which
+            // kCrawlingStep deals with.)
+            stalled = accepted && alpha < first_alpha && alpha < kStalledStep ? stalled + 1 : 0;
             if (!accepted) {
                 out.status = fmax < kNearSolution ? SolveStatus::Stagnated : SolveStatus::LineSearchFailed;
                 last_s_ = s;
