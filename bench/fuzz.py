@@ -9,6 +9,7 @@ report that disagrees with its mesh. Prints the counts, the worst residuals and 
     python bench/fuzz.py --cases 50 --max-n 65          # a quick look
     python bench/fuzz.py --cases 100 --dim3 0.3         # a third of the cases in 3-D
     python bench/fuzz.py --cases 100 --dim3 1 --max-n 64 --min-n-3d 17   # 3-D at n = 17..32
+    python bench/fuzz.py --cases 1000 --only 0 2 4 --csv a.csv           # some cases, one line each
 """
 
 from __future__ import annotations
