@@ -129,10 +129,11 @@ def test_steps_that_invert_cells_however_short_are_a_stall():
     m = otmesh.solve(rho, n=(109, 41), domain=domain)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.levels[-1].continuation_steps == 0
-    # the history: the means' start and the max|F| after each of their 6 steps (4.58 ... 4.57),
-    # then the node values' start, the same mesh sampled at the nodes (4.58 again: the two
-    # samplings agree there to 1e-3, measured), where the means' 12 steps had been before
-    assert abs(m.history[7] - m.history[0]) < 0.01 * m.history[0]
+    # the history: the means' start and the max|F| after each of their 6 steps (4.58 ... 4.56),
+    # then the node values' start: the same mesh, whose max|F| the two samplings give alike
+    # (4.5823073 both, measured). Without the change entry 7 was the means' 7th step, 4.57, 3e-3
+    # away
+    assert abs(m.history[7] - m.history[0]) < 1e-6 * m.history[0]
     assert m.iterations <= 33
 
 

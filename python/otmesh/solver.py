@@ -308,8 +308,8 @@ def solve(
         discretisation). m >= 2: the mean of rho over the node's physical dual cell (the image of
         the computational cell [-h/2, h/2]^d under the node's affine map, at its m^d sub-cell
         midpoints; where that exceeds 2^22 samples over the grid, m along the longest cell axis
-        and along a shorter one the fewest of m, m - 2, ..., at least 3, whose sub-cells are no
-        longer), so that a feature narrower than the cells still reaches the nodes whose cells
+        and along a shorter one the fewest of m, m - 2, ..., at least min(m, 3), whose sub-cells
+        are no longer), so that a feature narrower than the cells still reaches the nodes whose cells
         it crosses; it differs from the node value by O(h^2) where rho is resolved, and the
         scheme stays second order. None (default, auto): the mean on a grid started from the
         identity whose mesh does not resolve rho (mean and node value more than 5% apart
