@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "continuation.hpp"
 #include "level_solver.hpp"
 #include "otmesh/geometry.hpp"
 #include "otmesh/interpolate.hpp"
@@ -119,9 +120,12 @@ std::size_t solver_memory_estimate(const Grid<D>& grid, const NewtonOptions& opt
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using detail::continue_in_strength;
 using detail::LevelSolver;
 using detail::max_abs;
 using detail::parallel_set;
+using detail::PathPoint;
+using detail::StrengthPath;
 
 /// Points per axis of the dual-cell mean that auto sampling switches to (the error of the
 /// midpoint rule in the mean is 1/9 of the one-point rule's).
@@ -181,10 +185,6 @@ constexpr double kMeshMassGap = 0.01;
 
 /// Newton steps after a stall at the rounding level, from a fresh split phi = base + psi.
 constexpr int kPolishSteps = 4;
-
-/// A continuation step at full strength whose Newton steps ran out below this max |F| is
-/// converging (the path's own steps stop at 1e-4) and is let finish.
-constexpr double kOnTheWay = 1e-3;
 
 /// A coarse grid of nested iteration that started from the next coarser one's solution is
 /// solved until max |F| is this fraction of the residual the finer grid will start from. That
@@ -258,13 +258,6 @@ std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt) {
     return coarsened(g, nested_ratio<D>(opt), kBelowCells);
 }
 
-/// An accepted point (t, phi(t), s(t)) of a grid's continuation path in the strength.
-struct PathPoint {
-    double t = 0.0;
-    Vector phi;
-    double s = 0.0;
-};
-
 /// An estimate of the smallest max |F| double precision resolves on grid g at the state st
 /// (pmax = max |psi| of the stored unknown), and the density's share from the last Newton state
 /// ns (which has the gradient).
@@ -335,6 +328,29 @@ MongeAmpereResult<D> abandoned(MongeAmpereResult<D>& res, double residual) {
     res.residual = residual;
     res.message = "predictor not used";
     return std::move(res);
+}
+
+/// The one-line summary of a solve's outcome: the residual against rtol, the finest grid's Newton
+/// steps and, when it did not converge, why (the rounding level, a tangled solution).
+template <int D>
+std::string result_message(const MongeAmpereResult<D>& res, double rtol) {
+    std::ostringstream msg;
+    if (res.status == SolveStatus::Converged) {
+        msg << "converged: max|F| = " << res.residual << " <= rtol = " << rtol << " after " << res.iterations
+            << " Newton steps on the finest grid";
+    } else {
+        msg << "not converged (" << to_string(res.status) << "): max|F| = " << res.residual << " > rtol = " << rtol
+            << " after " << res.iterations << " Newton steps on the finest grid";
+        if (res.status == SolveStatus::Stagnated)
+            msg << "; the residual is at the rounding level of this grid (about " << res.rounding_level
+                << "): ask for rtol above it";
+        if (!res.levels.empty() && res.levels.back().tangled_solution > 0)
+            msg << "; continuation in the strength reached a solution of this grid's equations whose mesh has "
+                << res.levels.back().tangled_solution
+                << " inverted cell corners (rho changes faster than this grid resolves: a finer grid or a smoother "
+                   "rho)";
+    }
+    return msg.str();
 }
 
 template <int D>
@@ -707,132 +723,19 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
             // strength is kept: it is returned if continuation does not reach t = 1.
-            Vector cphi = filled(g.size(), 0.0), save, prev;
-            double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
             const int plain_points = solver.points();
-            if (auto_points) solver.set_points(means(cphi));
+            if (auto_points) solver.set_points(means(filled(g.size(), 0.0)));
             solver.set_base({});
-            int steps = 0;
-            bool reached = false, predict = true, on_path = follow;
-            // each step starts near the solution at the last strength (the secant prediction
-            // mostly at max|F| 1-2): there the upwinded Jacobian's steps converge only linearly
-            // (case 720, one 21 x 26 grid, a step to t = 0.625: max|F| 1.8, 1.65, 1.64, 1.42,
-            // 1.06, 0.80, 0.67, then quadratically once below 1), while the exact Jacobian's
-            // steps, damped where they would fold the mesh, converge as soon as they are full
-            // ones (measured on the reliability campaign: 980 -> 983 converged, 720 among them)
-            // (and where a step's model of rho is extrapolated past a sub-cell feature, it is
-            // limited: kDensityTrust)
-            solver.set_continuation(true);
-            // on the coarser grid's path, a step that took at most 4 Newton steps doubles the
-            // number of its points the next step covers (predicted by the coarser grid's
-            // increment over them), and a failed step that covered several is retried from the
-            // same point over half as many: campaign seed 3, case 351 (a sinusoid on a 58 x 34
-            // torus, whose every coarser grid's continuation falls short near t = 0.987): its
-            // finest grid stepped through all 23 points of the 49 x 29 grid's path, 1-3 Newton
-            // steps each, 47 finest-grid steps in all; 14 with the stride (measured)
-            std::size_t next = 0;    // the coarser path's point to step to
-            std::size_t stride = 1;  // the path's points the next step covers
-            typename LevelSolver<D>::Outcome last;
-            while (t < 1.0) {
-                const int left = budget - rep.newton_iterations;
-                if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
-                if (on_path && next >= path.size()) on_path = false;
-                const std::size_t target = on_path ? std::min(path.size() - 1, next + stride - 1) : 0;
-                const double tn = on_path ? path[target].t : std::min(1.0, t + dt);
-                save = cphi;
-                save_s = cs;
-                // on the coarser grid's path: its step from t to tn, interpolated, predicts this
-                // grid's; else the secant predictor along this grid's path (phi(t), s(t)) through
-                // the last two accepted points. Newton corrects it (and falls back to the last
-                // point if it fails)
-                const bool predicted = !on_path && predict && prev_t >= 0.0;
-                if (on_path) {
-                    Vector inc = path[target].phi;
-                    double ds = path[target].s;
-                    if (next > 0) {
-                        for (std::size_t k = 0; k < inc.size(); ++k) inc[k] -= path[next - 1].phi[k];
-                        ds -= path[next - 1].s;
-                    }
-                    const Vector d = interpolate_cubic(grids[std::size_t(l - 1)], inc, g);
-                    for (std::size_t k = 0; k < cphi.size(); ++k) cphi[k] += d[k];
-                    cs += ds;
-                } else if (predicted) {
-                    // shortened where the extrapolated map would fold (the state at hand is the
-                    // last point's)
-                    for (std::size_t k = 0; k < cphi.size(); ++k) prev[k] = cphi[k] - prev[k];
-                    const double r = (tn - t) / (t - prev_t) * std::min(1.0, 0.9 * solver.admissible_step(prev));
-                    for (std::size_t k = 0; k < cphi.size(); ++k) cphi[k] += r * prev[k];
-                    cs += r * (cs - prev_s);
-                }
-                const double ctol = tn < 1.0 ? std::max(tol, 1e-4) : tol;
-                auto co = solver.newton(cphi, cs, tn, ctol, std::min(left, opt.continuation_newton), nullptr);
-                rep.newton_iterations += co.iterations;
-                int step_iterations = co.iterations;  // the step's Newton steps (both calls)
-                if (co.status == SolveStatus::MaxIterations &&
-                    ((tn == 1.0 && co.residual < kOnTheWay) || co.contracting || co.full)) {
-                    // the last step is converging, only not yet to its target, or its last step was
-                    // a full one (past the damped phase, where it was crawling at the admissible
-                    // step's edge): let it finish (at full strength near the solution with what is
-                    // left of the budget, else with one more step's allowance)
-                    int more = budget - rep.newton_iterations;
-                    if (!(tn == 1.0 && co.residual < kOnTheWay)) more = std::min(more, opt.continuation_newton);
-                    if (more > 0) {
-                        co = solver.newton(cphi, cs, tn, ctol, more, nullptr);
-                        rep.newton_iterations += co.iterations;
-                        step_iterations += co.iterations;
-                    }
-                }
-                // at full strength, a stall at the rounding level is the end of the path too
-                const bool done =
-                    co.status == SolveStatus::Converged || (tn == 1.0 && co.status == SolveStatus::Stagnated);
-                if (done) {
-                    prev = save;
-                    prev_s = save_s;
-                    prev_t = t;
-                    if (on_path) {
-                        dt = tn - t;
-                        next = target + 1;
-                        if (step_iterations <= 4) stride *= 2;
-                    }
-                    t = tn;
-                    ++steps;
-                    if (step_iterations <= 4) dt = std::min(1.0, 2.0 * dt);
-                    last = co;
-                    predict = true;
-                    this_path.push_back({tn, cphi, cs});
-                } else {
-                    cphi = save;
-                    cs = save_s;
-                    if (on_path && target > next) {
-                        stride = (target - next + 1) / 2;
-                    } else if (on_path) {
-                        // off the path: the same step once more from the last point, then as usual
-                        on_path = false;
-                        dt = tn - t;
-                        predict = false;
-                    } else if (predicted) {
-                        predict = false;  // the same step once more from the last point
-                    } else {
-                        // half the step that failed (dt may reach past t = 1: halving it could
-                        // try the same step again)
-                        dt = 0.5 * (tn - t);
-                    }
-                }
-                reached = done && tn == 1.0;
-            }
-            solver.set_continuation(false);
-            // the path's meshes may have invalid cells (set_continuation): its end must not (the
-            // solver's state is that of cphi, its last Newton call's)
-            if (reached && solver.state().invalid_corners > 0) {
-                reached = false;
-                rep.tangled_solution = solver.state().invalid_corners;
-            }
-            rep.continuation_steps = steps;
-            if (reached && (unrepresented || !(last.residual > o.residual))) {
-                phi = cphi;
-                s = cs;
+            StrengthPath<D> cont = continue_in_strength(solver, g, opt, tol, budget, rep.newton_iterations,
+                                                        follow ? &grids[std::size_t(l - 1)] : nullptr, path);
+            this_path = std::move(cont.path);
+            if (cont.tangled > 0) rep.tangled_solution = cont.tangled;
+            rep.continuation_steps = cont.steps;
+            if (cont.reached && (unrepresented || !(cont.last.residual > o.residual))) {
+                phi = std::move(cont.phi);
+                s = cont.s;
                 base.clear();
-                o = last;
+                o = cont.last;
             } else {
                 // keep the plain iterate, whose residual at t = 1 is known (o.residual), with the
                 // sampling it was computed with
@@ -996,23 +899,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     }
     res.phi = std::move(phi);
     res.log_theta_h = s;
-    std::ostringstream msg;
-    if (res.status == SolveStatus::Converged) {
-        msg << "converged: max|F| = " << res.residual << " <= rtol = " << opt.rtol << " after " << res.iterations
-            << " Newton steps on the finest grid";
-    } else {
-        msg << "not converged (" << to_string(res.status) << "): max|F| = " << res.residual << " > rtol = " << opt.rtol
-            << " after " << res.iterations << " Newton steps on the finest grid";
-        if (res.status == SolveStatus::Stagnated)
-            msg << "; the residual is at the rounding level of this grid (about " << res.rounding_level
-                << "): ask for rtol above it";
-        if (!res.levels.empty() && res.levels.back().tangled_solution > 0)
-            msg << "; continuation in the strength reached a solution of this grid's equations whose mesh has "
-                << res.levels.back().tangled_solution
-                << " inverted cell corners (rho changes faster than this grid resolves: a finer grid or a smoother "
-                   "rho)";
-    }
-    res.message = msg.str();
+    res.message = result_message(res, opt.rtol);
     return res;
 }
 
