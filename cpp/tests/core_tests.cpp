@@ -1,7 +1,7 @@
 // C++ tests of the core, run by ctest (and under AddressSanitizer and UndefinedBehaviorSanitizer
 // by cpp/tests/run-sanitizers.sh): the Galerkin product against an explicitly formed R A P, the
-// V-cycle's convergence factor, Newton solves of a few densities, and results that do not
-// depend on the number of threads. Each check states its number's reason.
+// V-cycle's convergence factor, Newton solves of a few densities, continuation in the strength
+// as a unit, and results that do not depend on the number of threads. Each check states its number's reason.
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +26,9 @@
 #include "otmesh/seam.hpp"
 #include "otmesh/stencil.hpp"
 #include "otmesh/transfer.hpp"
+// the solver's internals, tested as units
+#include "../src/continuation.hpp"
+#include "../src/level_solver.hpp"
 
 using namespace otmesh;
 
@@ -480,6 +483,51 @@ void relaxed_cells() {
 
 }  // namespace
 
+/// Continuation in the strength (cpp/src/continuation.hpp) as a unit, on a density plain Newton
+/// also solves from the identity: the discrete equation's solution is unique (phi up to its
+/// constant, which both pin to a weighted mean of zero), so the path's end must be plain Newton's
+/// solution; the path's strengths rise to 1; cut after one step, it stops at the first strength.
+template <int D>
+void strength_continuation(const Grid<D>& g, const Density& rho, const std::string& name) {
+    NewtonOptions opt;
+    opt.density_points = 1;
+    const NewtonCallback none;
+    const double tol = 1e-11;
+    const Grid<D>* no_coarser = nullptr;  // (from the identity, no coarser path to follow)
+    const std::vector<detail::PathPoint> no_path;
+    detail::LevelSolver<D> on_path(g, rho, opt, 0, 1, none);
+    int iterations = 0;
+    const auto path = detail::continue_in_strength(on_path, g, opt, tol, 200, iterations, no_coarser, no_path);
+    bool rising = !path.path.empty() && path.path.back().t == 1.0;
+    for (std::size_t k = 1; k < path.path.size(); ++k) rising = rising && path.path[k].t > path.path[k - 1].t;
+    check(path.reached && path.tangled == 0 && path.steps == int(path.path.size()) && rising &&
+              path.last.residual <= tol && iterations > 0,
+          name + ": continuation reaches t = 1 in " + std::to_string(path.steps) + " steps, " +
+              std::to_string(iterations) + " Newton steps, max|F| " + sci(path.last.residual));
+    detail::LevelSolver<D> plain(g, rho, opt, 0, 1, none);
+    Vector phi = filled(g.size(), 0.0);
+    double s = plain.initial_s(phi);
+    const auto o = plain.newton(phi, s, 1.0, tol, 60, nullptr);
+    double diff = 0.0, size = 0.0;
+    for (std::size_t k = 0; k < phi.size() && k < path.phi.size(); ++k) {
+        diff = std::max(diff, std::abs(phi[k] - path.phi[k]));
+        size = std::max(size, std::abs(phi[k]));
+    }
+    // both satisfy the same equations to 1e-11, and the linearised operator's inverse is O(1) on
+    // a unit box: their difference is rounding (measured 8e-15 and 1.5e-14 of max|phi|); another solution,
+    // or the path's end at a smaller strength, differs by percents
+    check(o.status == SolveStatus::Converged && phi.size() == path.phi.size() && diff < 1e-8 * size,
+          name + ": the path's end is plain Newton's solution (max difference " + sci(diff / size) +
+              " of max|phi|; plain Newton: " + to_string(o.status) + " at max|F| " + sci(o.residual) + ")");
+    opt.max_continuation_steps = 1;
+    detail::LevelSolver<D> cut(g, rho, opt, 0, 1, none);
+    iterations = 0;
+    const auto one = detail::continue_in_strength(cut, g, opt, tol, 200, iterations, no_coarser, no_path);
+    // the first step is to t = 0.25 (continuation's first step length)
+    check(!one.reached && one.steps == 1 && one.path.size() == 1 && one.path[0].t == 0.25,
+          name + ": cut after one step, the path ends at t = 0.25, not reached");
+}
+
 int main() {
     relaxed_cells();
     linearised_log_det<2>(make_grid<2>({17, 13}, {Boundary::Neumann, Boundary::Periodic}),
@@ -530,6 +578,10 @@ int main() {
     newton(g2, FrontDensity(5.0, 20.0, {0.6, 0.8}, 0.7, false), "2-D front 65^2");
     newton(make_grid<3>({17, 19, 21}, {Boundary::Neumann, Boundary::Periodic, Boundary::Neumann}),
            RingDensity(10.0, 50.0, 0.3, {0.5, 0.6, 0.8}), "3-D ring 17 x 19 x 21");
+    strength_continuation<2>(make_grid<2>({33, 29}, {Boundary::Neumann, Boundary::Neumann}),
+                             RingDensity(10.0, 50.0, 0.3, {0.5, 0.6}), "2-D ring 33 x 29");
+    strength_continuation<3>(make_grid<3>({17, 15, 13}, {Boundary::Neumann, Boundary::Periodic, Boundary::Neumann}),
+                             RingDensity(10.0, 50.0, 0.3, {0.5, 0.6, 0.8}), "3-D ring 17 x 15 x 13");
 #if defined(_OPENMP)
     // blocked reductions and colour-ordered sweeps: the same bits on any number of threads
     const int threads = omp_get_max_threads();
