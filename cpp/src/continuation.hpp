@@ -51,8 +51,7 @@ StrengthPath<D> continue_in_strength(LevelSolver<D>& solver, const Grid<D>& g, c
     StrengthPath<D> out;
     Vector cphi = filled(g.size(), 0.0), save, prev;
     double cs = 0.0, t = 0.0, dt = 0.25, save_s, prev_s = 0.0, prev_t = -1.0;
-    int steps = 0;
-    bool reached = false, predict = true, on_path = coarser != nullptr;
+    bool predict = true, on_path = coarser != nullptr;
     // each step starts near the solution at the last strength (the secant prediction
     // mostly at max|F| 1-2): there the upwinded Jacobian's steps converge only linearly
     // (case 720, one 21 x 26 grid, a step to t = 0.625: max|F| 1.8, 1.65, 1.64, 1.42,
@@ -71,10 +70,9 @@ StrengthPath<D> continue_in_strength(LevelSolver<D>& solver, const Grid<D>& g, c
     // steps each, 47 finest-grid steps in all; 14 with the stride (measured)
     std::size_t next = 0;    // the coarser path's point to step to
     std::size_t stride = 1;  // the path's points the next step covers
-    typename LevelSolver<D>::Outcome last;
     while (t < 1.0) {
         const int left = budget - newton_iterations;
-        if (steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
+        if (out.steps >= opt.max_continuation_steps || dt < 1e-4 || left <= 0) break;
         if (on_path && next >= coarser_path.size()) on_path = false;
         const std::size_t target = on_path ? std::min(coarser_path.size() - 1, next + stride - 1) : 0;
         const double tn = on_path ? coarser_path[target].t : std::min(1.0, t + dt);
@@ -133,9 +131,9 @@ StrengthPath<D> continue_in_strength(LevelSolver<D>& solver, const Grid<D>& g, c
                 if (step_iterations <= 4) stride *= 2;
             }
             t = tn;
-            ++steps;
+            ++out.steps;
             if (step_iterations <= 4) dt = std::min(1.0, 2.0 * dt);
-            last = co;
+            out.last = co;
             predict = true;
             out.path.push_back({tn, cphi, cs});
         } else {
@@ -156,20 +154,17 @@ StrengthPath<D> continue_in_strength(LevelSolver<D>& solver, const Grid<D>& g, c
                 dt = 0.5 * (tn - t);
             }
         }
-        reached = done && tn == 1.0;
+        out.reached = done && tn == 1.0;
     }
     solver.set_continuation(false);
     // the path's meshes may have invalid cells (set_continuation): its end must not (the
     // solver's state is that of cphi, its last Newton call's)
-    if (reached && solver.state().invalid_corners > 0) {
-        reached = false;
+    if (out.reached && solver.state().invalid_corners > 0) {
+        out.reached = false;
         out.tangled = solver.state().invalid_corners;
     }
     out.phi = std::move(cphi);
     out.s = cs;
-    out.reached = reached;
-    out.steps = steps;
-    out.last = last;
     return out;
 }
 

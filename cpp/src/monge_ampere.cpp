@@ -3,20 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
-#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "continuation.hpp"
 #include "level_solver.hpp"
-#include "otmesh/geometry.hpp"
 #include "otmesh/interpolate.hpp"
 #include "otmesh/ma_discretization.hpp"
-#include "otmesh/reduce.hpp"
 #include "otmesh/seam.hpp"
-#include "otmesh/stencil.hpp"
 #include "otmesh/symmetric.hpp"
 #include "otmesh/transfer.hpp"
 
