@@ -2,9 +2,11 @@
 coarser grid's solution, a grid between the two is solved first (issue 10: better continuation
 paths, in the grid)."""
 
+import numpy as np
 import pytest
 
 import otmesh
+from otmesh.solver import make_grid
 
 # A ring of width 3e-4 and height 62 on a 0.154 x 0.242 box with 81 x 91 nodes (reliability
 # campaign, bench/fuzz.py --seed 0 --max-n 129, case 122): about a third of a cell wide on the
@@ -70,7 +72,9 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     # included (they took 36 on the 92 x 89 grid before those were counted against the share);
     # the allowance is 40 on the finest grid and min(k, 4) times that on a grid with k times
     # fewer nodes (about the same work)
-    m = otmesh.solve(**FRONT, check=False, max_iterations=40)
+    # (through the grids that coarsen every axis: the semi-coarsened ones solve this case
+    # without inserting a grid, test_semi_coarsened_grids_keep_the_long_cells_nodes)
+    m = otmesh.solve(**FRONT, check=False, max_iterations=40, semi_coarsening=False)
     assert m.invalid_cells == 0
     assert m.converged == (m.residual <= 1e-10)
     originals = {(17, 17), (33, 32), (65, 63), (129, 125)}
@@ -83,6 +87,31 @@ def test_an_inserted_grid_gets_part_of_the_budget():
     assert all(level.newton_iterations <= allowance(level) for level in m.levels)
     # the share binds: an inserted grid ran out at exactly its share (the 92 x 89 one: 59 steps)
     assert any(not level.converged and level.newton_iterations == int(0.75 * allowance(level)) for level in inserted)
+
+
+def test_semi_coarsened_grids_keep_the_long_cells_nodes():
+    # FRONT's cells are 0.025 x 0.0014, 18 times longer along x than across: nested iteration
+    # coarsens y alone, as multigrid does (only the axes whose spacing is within sqrt(2) of the
+    # smallest), until y reaches 16 cells; then x, the only axis left that can be coarsened
+    grid = make_grid(FRONT["n"], FRONT["domain"], "neumann")[0]
+    chain = [tuple(a.n for a in g.axes) for g in otmesh._core.nested_grids(grid, otmesh._core.NewtonOptions())]
+    assert chain == [(17, 17), (33, 17), (65, 17), (129, 17), (129, 32), (129, 63), (129, 125)]
+    # on square cells (or cells within sqrt(2) of square) every axis is coarsened, as before:
+    # the benchmarks' grids and the paper's examples run through the same grids either way
+    for n, domain in (((129, 129), ((0, 1), (0, 1))), ((129, 65), ((0, 2), (0, 1))), ((65, 50, 50), ((0, 1),) * 3)):
+        opt = otmesh._core.NewtonOptions()
+        g = make_grid(n, domain, "neumann")[0]
+        semi = [tuple(a.n for a in c.axes) for c in otmesh._core.nested_grids(g, opt)]
+        opt.semi_coarsening = False
+        assert semi == [tuple(a.n for a in c.axes) for c in otmesh._core.nested_grids(g, opt)]
+    # so every grid after (129, 17) has the finest grid's 129 nodes along the front's long
+    # cells, and each starts from the last grid's solution: no grid inserted, no continuation,
+    # and the finest grid converges in 10 steps (measured; through the grids that coarsen every
+    # axis the same solve ends in a ConvergenceError after inserted grids, the test above)
+    m = otmesh.solve(**FRONT, max_iterations=40)
+    assert [tuple(level.nodes) for level in m.report.levels] == chain
+    assert all(level.continuation_steps == 0 for level in m.report.levels)
+    assert m.iterations <= 12
 
 
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
@@ -103,11 +132,14 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
         shift=1.877865017714754,
         y0=1.2144752032008317,
     )
+    # (through the grids that coarsen every axis, where the crawl was measured; the
+    # semi-coarsened ones, 25 x 24, 48 x 24, 95 x 24, 95 x 34, 95 x 40, insert none: 26 too)
     m = otmesh.solve(
         rho,
         n=(95, 47),
         domain=((1.877865017714754, 4.130464721667895), (1.149346085972108, 1.2796043204295555)),
         bc="periodic",
+        semi_coarsening=False,
     )
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert [tuple(level.nodes) for level in m.levels] == [(25, 24), (48, 24), (67, 34), (80, 40), (95, 47)]
@@ -126,7 +158,8 @@ def test_steps_that_invert_cells_however_short_are_a_stall():
         335.8448254315348, 185.01575908814766, 0.05935053654068968, centre=(-1.6264156592954637, 2.3262236824152343)
     )
     domain = ((-1.8434308489251636, -1.5075400149242415), (1.429428254034657, 9.598646188920466))
-    m = otmesh.solve(rho, n=(109, 41), domain=domain)
+    # (through the grids that coarsen every axis, where the stall was measured)
+    m = otmesh.solve(rho, n=(109, 41), domain=domain, semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.levels[-1].continuation_steps == 0
     # the history: the means' start and the max|F| after each of their 6 steps (4.58 ... 4.56),
@@ -135,6 +168,12 @@ def test_steps_that_invert_cells_however_short_are_a_stall():
     # away
     assert abs(m.history[7] - m.history[0]) < 1e-6 * m.history[0]
     assert m.iterations <= 33
+    # the semi-coarsened grids (the default) keep the finest grid's 41 nodes along the ring's
+    # long cells from the 28 x 41 grid on, and the finest grid starts from the 55 x 41 grid's
+    # solution: 7 steps (measured)
+    semi = otmesh.solve(rho, n=(109, 41), domain=domain)
+    assert semi.converged and semi.iterations <= 10
+    assert [tuple(level.nodes) for level in semi.levels][-3:] == [(28, 41), (55, 41), (109, 41)]
 
 
 # Reliability campaign case 1: a front of height 65 and width ~1/53 on a 2.88 x 0.225 box with
@@ -224,7 +263,9 @@ def test_a_grid_below_the_finest_whose_continuation_falls_short_gets_a_grid_betw
     domain = ((0.29335099236167084, 0.4398165886525298), (-0.478491348500381, 2.786770086553992))
     period = (domain[0][1] - domain[0][0], domain[1][1] - domain[1][0])
     rho = otmesh.densities.linear_shock(171.861, 76.4933, (-1, -2), period=period)
-    m = otmesh.solve(rho, n=(35, 88), domain=domain, bc="periodic")
+    # (through the grids that coarsen every axis; the semi-coarsened ones solve the 18 x 88 grid
+    # after the same two fall short, and the finest grid starts from its solution: 8 steps)
+    m = otmesh.solve(rho, n=(35, 88), domain=domain, bc="periodic", semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     *below, failed, between, finest = m.levels
@@ -251,10 +292,45 @@ def test_the_finest_grid_strides_along_a_coarser_path_where_its_steps_are_cheap(
     )
     domain = ((-1.314728750985537, -1.0289758134515117), (-1.791513087289974, -1.5523271078406535))
     with pytest.warns(otmesh.errors.PeriodicityWarning):
-        m = otmesh.solve(rho, n=(58, 34), domain=domain, bc="periodic")
+        # (through the grids that coarsen every axis, whose coarser grids all fall short; the
+        # semi-coarsened 30 x 34 and 42 x 34 grids converge, and the finest grid takes 5 steps)
+        m = otmesh.solve(rho, n=(58, 34), domain=domain, bc="periodic", semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     *coarser, finest = m.levels
     # the path it follows: every coarser grid fell short of full strength
     assert coarser and not any(level.converged for level in coarser)
     # fewer continuation steps than the 23 points of the path it follows, and under 30 in all
     assert finest.continuation_steps < 15 and m.iterations < 30
+
+
+def test_a_solve_whose_semi_coarsened_grid_below_the_finest_fails_starts_again_through_the_others():
+    # Reliability campaign seed 0, case 527: a ring of height 493 and width about 0.004 on a
+    # 0.155 x 0.62 box, 92 x 120 nodes (cells 3 times longer along y). The semi-coarsened grids
+    # coarsen x to 24 nodes, then y: their 24 x 120 and 47 x 120 grids' continuation in the
+    # strength falls short (measured: 413 and 391 Newton steps), and the finest grid, started
+    # from the identity, failed after 200 steps. The grids that coarsen every axis solve it (34 x
+    # 43 ... 66 x 85, each from the last one's solution; 12 finest-grid steps, measured), and the
+    # solve now starts again through them when the grid below the finest is dropped, before the
+    # finest grid takes a step. (About 30 s: the first attempt's continuation.)
+    rho = otmesh.densities.ring(
+        492.97471758257063, 9040.822234696643, 0.027555014570610666, centre=(-0.1934273091262289, 1.4164213664795575)
+    )
+    domain = ((-0.20637697660455911, -0.05159743570672645), (0.818106996354139, 1.4379178411995173))
+    m = otmesh.solve(rho, n=(92, 120), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert "semi-coarsened grids" in m.message
+    levels = m.report.levels
+    # the first attempt's grids are listed first, all skipped; the second's follow, from its
+    # coarsest grid (the same 24 x 31 both chains start from) to the finest
+    restart = max(i for i, level in enumerate(levels) if tuple(level.nodes) == (24, 31))
+    assert restart > 0 and all(level.skipped for level in levels[:restart])
+    assert any(tuple(level.nodes) == (47, 120) and not level.converged for level in levels[:restart])
+    assert not any(level.skipped for level in levels[restart + 1 :] if level.converged)
+    assert tuple(levels[-1].nodes) == (92, 120) and levels[-1].continuation_steps == 0
+    # the finest grid took its steps in the second attempt alone (none before the restart), and
+    # the second attempt is the solve through those grids alone: the same mesh and history
+    assert m.iterations == levels[-1].newton_iterations <= 15
+    alone = otmesh.solve(rho, n=(92, 120), domain=domain, semi_coarsening=False)
+    assert [tuple(level.nodes) for level in alone.report.levels] == [tuple(level.nodes) for level in levels[restart:]]
+    assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)
+    assert np.array_equal(m.history, alone.history) and m.iterations == alone.iterations

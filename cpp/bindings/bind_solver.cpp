@@ -129,6 +129,7 @@ void otmesh_bind::bind_solver(py::module_& m) {
         .def_readwrite("rtol", &NewtonOptions::rtol)
         .def_readwrite("nested", &NewtonOptions::nested)
         .def_readwrite("coarsest_cells", &NewtonOptions::coarsest_cells)
+        .def_readwrite("semi_coarsening", &NewtonOptions::semi_coarsening)
         .def_readwrite("nested_ratio", &NewtonOptions::nested_ratio)
         .def_readwrite("coarse_rtol", &NewtonOptions::coarse_rtol)
         .def_readwrite("density_points", &NewtonOptions::density_points)

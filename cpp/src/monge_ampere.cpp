@@ -44,17 +44,38 @@ double nested_ratio(const NewtonOptions& opt) {
     return opt.nested_ratio > 0.0 ? opt.nested_ratio : std::pow(2.0, 2.0 / D);
 }
 
-/// g with each axis coarsened by `ratio` where that leaves at least floor_cells cells (none if no
-/// axis can be).
+/// Cells of an axis of g coarsened by `ratio` (halving keeps the grids nested: every other
+/// node; other ratios round).
+inline int coarsened_cells(const Axis& a, double ratio) {
+    const int cells = a.n - 1;
+    return ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
+}
+
+/// g with its axes coarsened by `ratio` where that leaves at least floor_cells cells (none if no
+/// axis can be); with `semi`, as multigrid semi-coarsens (transfer.hpp): of the axes that can be
+/// coarsened, only those whose spacing is within sqrt(2) of the smallest such spacing, so that a grid of
+/// long cells keeps its nodes along the cells' long axis until the cells are square (or the
+/// short axes reach floor_cells). Why: where a feature is narrower than the cells along their
+/// long axis, the discrete solutions on grids with different nodes along that axis differ by
+/// more than the feature, and no coarser grid's solution starts Newton on the finer one (seed
+/// 0's case 697 in the README: refining the short axis alone started at max|F| 0.48 and took 4
+/// steps, refining the long axis from 53 to 56 nodes started at 4.8 and needed continuation);
+/// with the long axis' nodes shared, continuation in the strength runs on a grid coarser
+/// across the cells, and the finer grids start from its solution.
 template <int D>
-std::optional<Grid<D>> coarsened(const Grid<D>& g, double ratio, int floor_cells) {
+std::optional<Grid<D>> coarsened(const Grid<D>& g, double ratio, int floor_cells, bool semi) {
     std::array<Axis, D> axes = g.axes;
+    auto can = [&](const Axis& a) {
+        const int coarse = coarsened_cells(a, ratio);
+        return coarse >= floor_cells && coarse < a.n - 1;
+    };
+    double hmin = INFINITY;
+    for (const Axis& a : axes)
+        if (can(a)) hmin = std::min(hmin, a.h());
     bool changed = false;
     for (auto& a : axes) {
-        const int cells = a.n - 1;
-        // halving keeps the grids nested (every other node); other ratios round
-        const int coarse = ratio == 2.0 ? (cells + 1) / 2 : int(std::lround(cells / ratio));
-        if (coarse >= floor_cells && coarse < cells) {
+        const int coarse = coarsened_cells(a, ratio);
+        if (can(a) && (!semi || a.h() <= std::sqrt(2.0) * hmin)) {
             a = a.with_nodes(coarse + 1);
             changed = true;
         }
@@ -65,15 +86,35 @@ std::optional<Grid<D>> coarsened(const Grid<D>& g, double ratio, int floor_cells
 
 }  // namespace
 
+namespace {
+
+/// The grids of nested iteration, coarsest first: each coarsened from the next (semi: see
+/// coarsened).
 template <int D>
-std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& opt) {
+std::vector<Grid<D>> grid_chain(const Grid<D>& grid, const NewtonOptions& opt, bool semi) {
     std::vector<Grid<D>> out{grid};
     if (!opt.nested) return out;
     const int floor_cells = std::max(2, opt.coarsest_cells);
     const double ratio = nested_ratio<D>(opt);
-    while (std::optional<Grid<D>> c = coarsened(out.back(), ratio, floor_cells)) out.push_back(*c);
+    while (std::optional<Grid<D>> c = coarsened(out.back(), ratio, floor_cells, semi)) out.push_back(*c);
     std::reverse(out.begin(), out.end());
     return out;
+}
+
+template <int D>
+bool same_grids(const std::vector<Grid<D>>& a, const std::vector<Grid<D>>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t l = 0; l < a.size(); ++l)
+        for (int d = 0; d < D; ++d)
+            if (a[l].axis(d).n != b[l].axis(d).n) return false;
+    return true;
+}
+
+}  // namespace
+
+template <int D>
+std::vector<Grid<D>> nested_grids(const Grid<D>& grid, const NewtonOptions& opt) {
+    return grid_chain(grid, opt, opt.semi_coarsening);
 }
 
 template <int D>
@@ -238,7 +279,10 @@ std::optional<Grid<D>> between_grids(const Grid<D>& coarse, const Grid<D>& fine)
 constexpr int kBelowCells = 4;
 
 /// A grid below a solve's only grid: each axis coarsened by the nested ratio, down to
-/// kBelowCells cells (none if no axis can be). Where nested iteration has no grid coarser than
+/// kBelowCells cells (none if no axis can be), every axis (not semi-coarsened: campaign seed 0's
+/// case 720, a ring on 21 x 26 nodes of 5:1 cells, took 13 finest-grid steps from the 18 x 22
+/// grid, and 128 from the 21 x 22 grid the semi-coarsened chain reached; 110 converged in 18
+/// and failed). Where nested iteration has no grid coarser than
 /// the finest (no axis of twice `coarsest_cells` cells) and Newton from the identity fails or
 /// crawls on it, this grid is solved first (continuation in the grid, downwards) and the finest
 /// grid started from its solution, instead of continuing in the strength on the finest grid,
@@ -250,7 +294,7 @@ constexpr int kBelowCells = 4;
 template <int D>
 std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt) {
     if (!opt.nested) return std::nullopt;
-    return coarsened(g, nested_ratio<D>(opt), kBelowCells);
+    return coarsened(g, nested_ratio<D>(opt), kBelowCells, false);
 }
 
 /// An estimate of the smallest max |F| double precision resolves on grid g at the state st
@@ -348,9 +392,19 @@ std::string result_message(const MongeAmpereResult<D>& res, double rtol) {
     return msg.str();
 }
 
+/// Which grids a cold solve_on_box runs through: the semi-coarsened chain (nested_grids) or the
+/// one that coarsens every axis; with stop_if_dropped, the solve returns when the grid below the
+/// finest is dropped (its continuation fell short), setting `dropped`, so that the other chain
+/// can be tried with no more of the finest grid's steps spent than it had spent by then.
+struct GridChain {
+    bool semi = true;
+    bool stop_if_dropped = false;
+    bool dropped = false;
+};
+
 template <int D>
 MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
-                                  const NewtonCallback& cb, const WarmStart& warm_start = WarmStart()) {
+                                  const NewtonCallback& cb, const WarmStart& warm_start, GridChain& chain) {
     if (!(opt.rtol > 0.0) || opt.max_iterations < 1 || opt.max_continuation_steps < 0 || opt.continuation_newton < 1 ||
         !(opt.min_step > 0.0) || !(opt.forcing_max > 0.0) || !(opt.forcing_max < 1.0))
         throw std::invalid_argument("Newton options out of range");
@@ -360,13 +414,17 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // just made, interpolated (the change is smoother and smaller than phi, so its
     // interpolation error, which sets the finer grid's starting residual, is too). Without
     // them a warm start solves on the finest grid alone.
-    std::vector<Grid<D>> grids = nested_grids(grid, opt);
-    const bool warm_nested =
-        warm_start.phi && warm_start.coarse && warm_start.coarse->size() + 1 == grids.size() && [&] {
-            for (std::size_t l = 0; l + 1 < grids.size(); ++l)
-                if ((*warm_start.coarse)[l].size() != grids[l].size()) return false;
-            return true;
-        }();
+    std::vector<Grid<D>> grids = grid_chain(grid, opt, chain.semi);
+    auto fits_warm = [&](const std::vector<Grid<D>>& gs) {
+        if (!warm_start.phi || !warm_start.coarse || warm_start.coarse->size() + 1 != gs.size()) return false;
+        for (std::size_t l = 0; l + 1 < gs.size(); ++l)
+            if ((*warm_start.coarse)[l].size() != gs[l].size()) return false;
+        return true;
+    };
+    // (the previous solve's coarse grids are those of the chain it converged on)
+    if (warm_start.phi && !fits_warm(grids))
+        if (std::vector<Grid<D>> other = grid_chain(grid, opt, !chain.semi); fits_warm(other)) grids = other;
+    const bool warm_nested = fits_warm(grids);
     if (warm_start.phi && !warm_nested) grids = {grid};
     int nl = int(grids.size());
     auto start_of = [&](int l) -> const Vector* {
@@ -851,6 +909,11 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             have_guess = false;
             predicted_gap = INFINITY;
             res.levels.push_back(rep);
+            if (chain.stop_if_dropped && l + 2 == nl) {
+                chain.dropped = true;
+                res.iterations = carried;
+                return res;
+            }
             // below the finest grid, a grid between the two follows this one's path instead of
             // the finest grid, which then starts from that grid's solution: the path's steps at
             // about half the cost, and the finest grid's Newton from an adapted start (campaign
@@ -898,6 +961,37 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     return res;
 }
 
+/// solve_on_box through the semi-coarsened grids; a cold solve whose grid below the finest is
+/// dropped there runs again through the grids that coarsen every axis, where the two differ. Its result
+/// counts the first attempt's finest-grid steps and lists its grids first, as skipped. Why: the
+/// semi-coarsened chain leaves fewer cases to continuation on the finest grid (measured in the
+/// README's reliability section), but where the cells are long along an axis that is at its
+/// fewest cells, its coarse grids can be ones no continuation solves while the other chain's
+/// are (campaign seed 0: cases 110 and 527).
+template <int D>
+MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
+                                  const NewtonCallback& cb, const WarmStart& warm) {
+    GridChain semi;
+    semi.semi = opt.semi_coarsening;
+    semi.stop_if_dropped =
+        opt.semi_coarsening && !warm.phi && !same_grids(grid_chain(grid, opt, true), grid_chain(grid, opt, false));
+    MongeAmpereResult<D> first = solve_on_box(grid, rho, opt, cb, warm, semi);
+    if (!semi.dropped) return first;
+    GridChain all;
+    all.semi = false;
+    MongeAmpereResult<D> res = solve_on_box(grid, rho, opt, cb, warm, all);
+    for (LevelReport& r : first.levels) r.skipped = true;
+    res.levels.insert(res.levels.begin(), first.levels.begin(), first.levels.end());
+    res.iterations += first.iterations;
+    res.krylov_iterations += first.krylov_iterations;
+    Vector history = first.history;
+    history.insert(history.end(), res.history.begin(), res.history.end());
+    res.history = std::move(history);
+    res.message = result_message(res, opt.rtol) + " (after " + std::to_string(first.levels.size()) +
+                  " semi-coarsened grids, given up where the grid below the finest fell short)";
+    return res;
+}
+
 template <int D>
 MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
                                   const NewtonCallback& cb, const WarmStart& warm) {
@@ -908,7 +1002,7 @@ MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const
     double widths[D];
     for (int a = 0; a < D; ++a) widths[a] = grid.axis(a).hi - grid.axis(a).lo;
     const double s = box_scale(widths, D);
-    if (s == 1.0) return solve_on_box(grid, rho, opt, cb, warm);
+    if (s == 1.0) return solve_chains(grid, rho, opt, cb, warm);
     std::array<Axis, D> axes;
     for (int a = 0; a < D; ++a) {
         const Axis& ax = grid.axis(a);
@@ -936,7 +1030,7 @@ MongeAmpereResult<D> solve_scaled(const Grid<D>& grid, const Density& rho, const
     w.points = warm.points;
     w.guess = warm.guess;
     w.guess_limit = warm.guess_limit;
-    MongeAmpereResult<D> res = solve_on_box(Grid<D>(axes), scaled, opt, cb, w);
+    MongeAmpereResult<D> res = solve_chains(Grid<D>(axes), scaled, opt, cb, w);
     res.grid = grid;
     for (double& v : res.phi) v *= s2;
     for (Vector& c : res.coarse_phi)

@@ -190,8 +190,12 @@ def _options(
     krylov,
     nested_ratio=None,
     density_points=None,
+    semi_coarsening=True,
 ):
     opt = _core.NewtonOptions()
+    if not isinstance(semi_coarsening, bool):
+        raise TypeError(f"semi_coarsening must be True or False, got {semi_coarsening!r}")
+    opt.semi_coarsening = semi_coarsening
     if density_points is not None:
         opt.density_points = _checks.integer(density_points, "density_points", 1)
         if opt.density_points > 16:
@@ -235,6 +239,7 @@ def solve(
     nested: bool = True,
     coarsest: int = 16,
     nested_ratio: float | None = None,
+    semi_coarsening: bool = True,
     coarse_rtol: float = 1e-4,
     continuation: bool = True,
     multigrid: dict | None = None,
@@ -290,6 +295,18 @@ def solve(
         2^(2/d), so that each coarser grid has a quarter of the nodes: 2 in 2-D (every other
         node), 1.59 in 3-D (measured at 129^3: the finest grid then needs 4 Newton steps instead
         of 6, for about 12% less time).
+    semi_coarsening : bool
+        Coarsen, for nested iteration, only the axes whose spacing is within sqrt(2) of the
+        smallest, as multigrid does (True, the default): a grid of long cells keeps the finest
+        grid's nodes along their long axis until the cells are square or the short axes reach
+        ``coarsest``. Where a feature is narrower than the cells along their long axis, grids
+        with different nodes along it have discrete solutions too far apart for Newton to start
+        from each other; with them shared, continuation in the strength runs on a coarser grid
+        and the finer ones start from its solution (the reliability campaign's slowest cases:
+        122-171 finest-grid Newton steps -> 7-13). Where the grid below the finest then falls
+        short, the solve starts again through the grids that coarsen every axis
+        (``report.levels`` lists the first ones as skipped, ``iterations`` counts both).
+        False: those grids alone.
     coarse_rtol : float
         Target on the coarser grids (1e-4: far below the difference between consecutive grids'
         solutions, which the next grid's first Newton steps remove anyway). A coarser grid that
@@ -361,6 +378,7 @@ def solve(
         krylov,
         nested_ratio,
         density_points,
+        semi_coarsening,
     )
     _check_memory(grid, opt)
     return _run(grid, box, bcs, as_density(rho), opt, None, check, callback, progress)
@@ -496,7 +514,7 @@ class MongeAmpereSolver:
         Start each solve from the previous one's mesh (default True).
     **options
         Any keyword option of :func:`otmesh.solve` (rtol, max_iterations, nested, coarsest,
-        nested_ratio, coarse_rtol, continuation, multigrid, krylov, density_points).
+        nested_ratio, semi_coarsening, coarse_rtol, continuation, multigrid, krylov, density_points).
 
     Raises
     ------
@@ -521,6 +539,7 @@ class MongeAmpereSolver:
         "nested",
         "coarsest",
         "nested_ratio",
+        "semi_coarsening",
         "coarse_rtol",
         "continuation",
         "multigrid",
@@ -546,6 +565,7 @@ class MongeAmpereSolver:
             o["krylov"],
             o["nested_ratio"],
             o["density_points"],
+            o["semi_coarsening"],
         )
         _check_memory(self._grid, self._opt)
         if not isinstance(warm, bool):

@@ -34,6 +34,10 @@ struct NewtonOptions {
     double rtol = 1e-10;                ///< target for max |F| on the finest grid.
     bool nested = true;                 ///< nested iteration from coarser grids.
     int coarsest_cells = 16;            ///< nested iteration never coarsens an axis below this.
+    bool semi_coarsening = true;        ///< nested iteration coarsens only the axes whose spacing is
+                                        ///< within sqrt(2) of the smallest (as multigrid does), and
+                                        ///< falls back to coarsening every axis where the grid below
+                                        ///< the finest fails (monge_ampere.cpp: coarsened).
     double nested_ratio = 0.0;          ///< cells of a grid / cells of the next coarser one; 0: 2^(2/D),
                                         ///< so each coarser grid has a quarter of the nodes (2 in 2-D;
                                         ///< in 3-D 1.59 starts the finest grid 2 Newton steps closer
@@ -96,7 +100,9 @@ struct LevelReport {
     double residual = 0.0;       ///< final max |F|.
     double seconds = 0.0;        ///< wall time on this grid.
     bool converged = false;      ///< reached its target.
-    bool skipped = false;        ///< could not be solved and was dropped from nested iteration.
+    bool skipped = false;        ///< could not be solved and was dropped from nested iteration, or
+                                 ///< belongs to the semi-coarsened grids given up for the others
+                                 ///< (NewtonOptions::semi_coarsening).
     int density_points = 1;      ///< how rho was sampled on this grid at the end (see NewtonOptions).
     /// Continuation in the strength reached full strength at a solution of this grid's equations
     /// whose mesh has this many inverted (cell, corner) pairs, and it was not kept (0: it did
