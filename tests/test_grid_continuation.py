@@ -334,3 +334,26 @@ def test_a_solve_whose_semi_coarsened_grid_below_the_finest_fails_starts_again_t
     assert [tuple(level.nodes) for level in alone.report.levels] == [tuple(level.nodes) for level in levels[restart:]]
     assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)
     assert np.array_equal(m.history, alone.history) and m.iterations == alone.iterations
+
+
+def test_a_semi_coarsened_grid_below_a_single_grid_that_fails_gives_way_to_the_other():
+    # Reliability campaign seed 0, case 110: a ring of height 417 about half a cell wide on a
+    # 6.33 x 0.319 box, 22 x 29 nodes (cells 26 times longer along x): one grid, nothing coarser
+    # in nested iteration. Plain Newton from the identity fails there (2 steps); the semi-coarsened
+    # grid below (22 x 15) falls short of full strength in continuation (261 Newton steps), so
+    # the solve starts again through the grids that coarsen every axis: the same 2 steps, the 12 x
+    # 15 grid below and three inserted between, and 18 finest-grid steps (measured). The first
+    # attempt's grid and the finest grid's 2 steps there are listed as skipped and counted
+    rho = otmesh.densities.ring(
+        417.2400822046547, 520.9237844331496, 0.0740434284825835, centre=(6.521705729945317, -1.5534307666106226)
+    )
+    domain = ((1.973712878326277, 8.29958767666997), (-1.8486052343485055, -1.5300122490661199))
+    m = otmesh.solve(rho, n=(22, 29), domain=domain)
+    assert m.converged and m.invalid_cells == 0 and "semi-coarsened grids" in m.message
+    first, spent, *rest = m.report.levels
+    assert tuple(first.nodes) == (22, 15) and first.skipped and not first.converged
+    assert tuple(spent.nodes) == (22, 29) and spent.skipped and spent.newton_iterations > 0
+    alone = otmesh.solve(rho, n=(22, 29), domain=domain, semi_coarsening=False)
+    assert [tuple(level.nodes) for level in rest] == [tuple(level.nodes) for level in alone.report.levels]
+    assert m.iterations == spent.newton_iterations + alone.iterations
+    assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)

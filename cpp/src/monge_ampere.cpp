@@ -278,11 +278,13 @@ std::optional<Grid<D>> between_grids(const Grid<D>& coarse, const Grid<D>& fine)
 /// The fewest cells per axis of a grid below_grid makes.
 constexpr int kBelowCells = 4;
 
-/// A grid below a solve's only grid: each axis coarsened by the nested ratio, down to
-/// kBelowCells cells (none if no axis can be), every axis (not semi-coarsened: campaign seed 0's
-/// case 720, a ring on 21 x 26 nodes of 5:1 cells, took 13 finest-grid steps from the 18 x 22
-/// grid, and 128 from the 21 x 22 grid the semi-coarsened chain reached; 110 converged in 18
-/// and failed). Where nested iteration has no grid coarser than
+/// A grid below a solve's only grid: its axes coarsened by the nested ratio, down to
+/// kBelowCells cells (none if no axis can be), semi-coarsened or not as the grids of nested
+/// iteration (`semi`; see coarsened). Measured, semi-coarsened against every axis: 3-D campaign
+/// seed 5's case 24 (25 x 25 x 24 nodes of cells 35 times longer along y) 36 -> 17 finest-grid
+/// steps, seed 6's 93 104 -> 18; 2-D seed 0's 720 (21 x 26 nodes of 5:1 cells, a ring narrower
+/// than the cells across too) 13 -> 128, and 110's semi-coarsened grid below fails, where the
+/// solve starts again through the other grids (solve_chains). Where nested iteration has no grid coarser than
 /// the finest (no axis of twice `coarsest_cells` cells) and Newton from the identity fails or
 /// crawls on it, this grid is solved first (continuation in the grid, downwards) and the finest
 /// grid started from its solution, instead of continuing in the strength on the finest grid,
@@ -292,9 +294,9 @@ constexpr int kBelowCells = 4;
 /// 720 187 -> 189, 772 12 -> 17, the others within one step. (Below every first grid, finest or
 /// not, and recursively: the campaign lost a case, 980 -> 979, the chains of grids growing to 25.)
 template <int D>
-std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt) {
+std::optional<Grid<D>> below_grid(const Grid<D>& g, const NewtonOptions& opt, bool semi) {
     if (!opt.nested) return std::nullopt;
-    return coarsened(g, nested_ratio<D>(opt), kBelowCells, false);
+    return coarsened(g, nested_ratio<D>(opt), kBelowCells, semi);
 }
 
 /// An estimate of the smallest max |F| double precision resolves on grid g at the state st
@@ -674,10 +676,20 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // 12 node-value steps crawling at 0.17-0.5 of the step on its 85 x 116 grid, then
             // 7 with the means; at the first crawling step, 38 -> 11 finest-grid steps, 202
             // 31 -> 26, 140 21 -> 30; campaign: the same 983 converged, 30 or more finest steps 11 -> 10)
-            const bool crawl = mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow);
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial, crawl);
+            // Where rho jumps across a periodic seam the means' Newton converges only linearly
+            // (their quadrature sees the jump; see kMeshMassGap), so a trial of node values there
+            // is not ended by its first step that is not a full one, only by a crawling one:
+            // campaign seed 11's case 742 (a sinusoid on a 3.23 x 0.154 torus, 126 x 72 nodes):
+            // the node values' first step was cut to 0.77 of the Newton step by the untangling
+            // line search, the means stalled at max|F| 0.02-0.03 from each of three starts (two
+            // grids inserted), and then node values converged in 5 steps (39 finest-grid steps);
+            // now 8 (seed 7's 630 36 -> 10)
+            const bool seam_trial = trial && seam_jump;
+            const bool crawl =
+                mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow) || seam_trial;
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial && !seam_trial, crawl);
             rep.newton_iterations += o.iterations;
-            o = finish(o, hist, trial, crawl);
+            o = finish(o, hist, trial && !seam_trial, crawl);
             // node values on a grid whose coarser neighbour converged only with the means (its
             // gap, measured on a mesh whose nodes straddled a sub-cell feature, predicted them
             // resolved) get the means from the same start when they fail, before a grid is
@@ -728,7 +740,7 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // a solve's only grid, cold: where Newton from the identity fails or crawls, a coarser
             // grid is solved first and this one started from it (see below_grid)
             const std::optional<Grid<D>> below =
-                l == 0 && finest && !warm_start.phi ? below_grid(g, opt) : std::nullopt;
+                l == 0 && finest && !warm_start.phi ? below_grid(g, opt, chain.semi) : std::nullopt;
             phi = filled(g.size(), 0.0);
             if (auto_points) choose_points(phi, false);
             s = solver.initial_s(phi);
@@ -912,6 +924,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (chain.stop_if_dropped && l + 2 == nl) {
                 chain.dropped = true;
                 res.iterations = carried;
+                if (carried > 0) {  // the finest grid's steps before this grid was inserted below it
+                    LevelReport spent;
+                    for (int a = 0; a < D; ++a) spent.nodes.push_back(grid.axis(a).n);
+                    spent.newton_iterations = carried;
+                    spent.skipped = true;
+                    res.levels.push_back(spent);
+                }
                 return res;
             }
             // below the finest grid, a grid between the two follows this one's path instead of
@@ -973,8 +992,14 @@ MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const
                                   const NewtonCallback& cb, const WarmStart& warm) {
     GridChain semi;
     semi.semi = opt.semi_coarsening;
-    semi.stop_if_dropped =
-        opt.semi_coarsening && !warm.phi && !same_grids(grid_chain(grid, opt, true), grid_chain(grid, opt, false));
+    // (the two differ in their grids of nested iteration, or, where there is only the finest,
+    // in the grid below it)
+    const std::vector<Grid<D>> chain = grid_chain(grid, opt, true);
+    const std::optional<Grid<D>> below = below_grid(grid, opt, true), below_all = below_grid(grid, opt, false);
+    const bool differ = !same_grids(chain, grid_chain(grid, opt, false)) ||
+                        (chain.size() == 1 && below.has_value() && below_all.has_value() &&
+                         !same_grids(std::vector<Grid<D>>{*below}, std::vector<Grid<D>>{*below_all}));
+    semi.stop_if_dropped = opt.semi_coarsening && !warm.phi && differ;
     MongeAmpereResult<D> first = solve_on_box(grid, rho, opt, cb, warm, semi);
     if (!semi.dropped) return first;
     GridChain all;
