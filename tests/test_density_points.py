@@ -227,7 +227,8 @@ def test_node_values_after_a_grid_that_needed_the_means_fall_back_to_them_at_onc
     # the finest in 11 (measured), no grid inserted and no continuation above the coarsest.
     rho = D.ring(409.485, 87.9875, 0.145102, centre=(-0.748424, 1.23969))
     domain = ((-1.3348375259279641, -0.19487268516363532), (0.07268560536059177, 4.476134413161281))
-    m = otmesh.solve(rho, n=(19, 29), domain=domain)
+    # (through the grids that coarsen every axis, where this was measured)
+    m = otmesh.solve(rho, n=(19, 29), domain=domain, semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     coarsest, *finer = m.levels

@@ -123,7 +123,10 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
     # decrease test (1/2, 1/4, 1/16, ... 1/2048) until the stall test ended it: 13 steps, and 12
     # more from the first inserted grid (67 x 34), before the second one (80 x 40) gave a start
     # that converged in 5 (32 in all, measured). A step cut below 1/4 now ends Newton where a
-    # grid can be inserted, whatever cut it: 26 steps, the same grids.
+    # grid can be inserted, whatever cut it: 26 steps, the same grids. Now rho's jump across the
+    # y seam makes the trial of node values on the adapted start end only at a crawling step,
+    # not at its first step that is not a full one (the means stall on the jump): from the 48 x
+    # 24 grid's mesh node values converge in 7 steps, and no grid is inserted (measured).
     rho = otmesh.densities.sinusoid(
         10.191558082396703,
         27.40244737430714,
@@ -133,7 +136,7 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
         y0=1.2144752032008317,
     )
     # (through the grids that coarsen every axis, where the crawl was measured; the
-    # semi-coarsened ones, 25 x 24, 48 x 24, 95 x 24, 95 x 34, 95 x 40, insert none: 26 too)
+    # semi-coarsened ones, 25 x 24, 48 x 24, 95 x 24: 7 steps too)
     m = otmesh.solve(
         rho,
         n=(95, 47),
@@ -142,8 +145,8 @@ def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
         semi_coarsening=False,
     )
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
-    assert [tuple(level.nodes) for level in m.levels] == [(25, 24), (48, 24), (67, 34), (80, 40), (95, 47)]
-    assert m.iterations < 30
+    assert [tuple(level.nodes) for level in m.levels] == [(25, 24), (48, 24), (95, 47)]
+    assert m.levels[-1].density_points == 1 and m.iterations <= 10
 
 
 def test_steps_that_invert_cells_however_short_are_a_stall():
@@ -193,7 +196,9 @@ def test_a_grid_below_a_single_grid_is_solved_where_newton_from_the_identity_fai
     # at the end of its allowance was let finish)
     alone = otmesh.solve(**FRONT_ONE_GRID, nested=False)
     assert alone.converged and alone.iterations >= 24
-    m = otmesh.solve(**FRONT_ONE_GRID)
+    # (through the grids that coarsen every axis, where this was measured: the semi-coarsened
+    # grid below is 17 x 14, coarser across the cells only)
+    m = otmesh.solve(**FRONT_ONE_GRID, semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     # the finest grid's plain Newton crawls at once (its steps count), and a 9 x 14 grid (half the
     # cells per axis, nested iteration's ratio) is solved first, by continuation in the strength;

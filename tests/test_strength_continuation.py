@@ -44,7 +44,8 @@ def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     # give way to continuation with the means there, kMassGap.)
     rho = D.ring(370.216, 1570.32, 0.0, centre=(2.40769, 6.64907))
     domain = ((1.708987747328683, 2.4813550608090127), (1.4263654316295757, 6.99162897314711))
-    m = otmesh.solve(rho, n=(96, 122), domain=domain)
+    # (through the grids that coarsen every axis, where this was measured)
+    m = otmesh.solve(rho, n=(96, 122), domain=domain, semi_coarsening=False)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     # a grid whose continuation fell short, then one that continued along its path and converged
@@ -90,7 +91,12 @@ def test_continuation_that_reaches_a_tangled_solution_says_so_and_a_finer_grid_c
     # end at tangled solutions too, with fewer inverted corners the finer the grid (measured: 36,
     # 68, 44, 28, 16 on the 26 x 24 to 169 x 153 grids), and the finest grid's end is valid and
     # kept: as far as measured, the tangling comes from how well the grid resolves the layer
-    fine = otmesh.solve(layer, n=(200, 182), domain=domain, bc="periodic")
+    # (through the grids that coarsen every axis, where the counts were measured; the
+    # semi-coarsened grids converge too, [36, 14, 12, 0, ...] corners on theirs, and the finest
+    # grid needs no continuation)
+    semi = otmesh.solve(layer, n=(200, 182), domain=domain, bc="periodic")
+    assert semi.converged and semi.invalid_cells == 0
+    fine = otmesh.solve(layer, n=(200, 182), domain=domain, bc="periodic", semi_coarsening=False)
     assert fine.converged and fine.invalid_cells == 0
     *coarser, finest = fine.levels
     assert finest.tangled_solution == 0 and finest.continuation_steps > 0
