@@ -65,6 +65,11 @@ def test_grid_and_option_errors():
         otmesh.solve(rho, n=9, rtol=-1)
     with pytest.raises(TypeError, match="rho must be"):
         otmesh.solve("ring", n=9)
+    # (not truthiness: "no" would switch it on)
+    with pytest.raises(TypeError, match="semi_coarsening must be True or False, got 'no'"):
+        otmesh.solve(rho, n=9, semi_coarsening="no")
+    with pytest.raises(TypeError, match="semi_coarsening must be True or False"):
+        otmesh.MongeAmpereSolver(n=9, semi_coarsening=1)
 
 
 def test_bad_density_parameters():

@@ -52,7 +52,7 @@ inline int coarsened_cells(const Axis& a, double ratio) {
 }
 
 /// g with its axes coarsened by `ratio` where that leaves at least floor_cells cells (none if no
-/// axis can be); with `semi`, as multigrid semi-coarsens (transfer.hpp): of the axes that can be
+/// axis can be); with `semi`, as multigrid semi-coarsens (semi_coarsened_axes): of the axes that can be
 /// coarsened, only those whose spacing is within sqrt(2) of the smallest such spacing, so that a grid of
 /// long cells keeps its nodes along the cells' long axis until the cells are square (or the
 /// short axes reach floor_cells). Why: where a feature is narrower than the cells along their
@@ -64,29 +64,25 @@ inline int coarsened_cells(const Axis& a, double ratio) {
 /// across the cells, and the finer grids start from its solution.
 template <int D>
 std::optional<Grid<D>> coarsened(const Grid<D>& g, double ratio, int floor_cells, bool semi) {
-    std::array<Axis, D> axes = g.axes;
     auto can = [&](const Axis& a) {
         const int coarse = coarsened_cells(a, ratio);
         return coarse >= floor_cells && coarse < a.n - 1;
     };
-    double hmin = INFINITY;
-    for (const Axis& a : axes)
-        if (can(a)) hmin = std::min(hmin, a.h());
+    std::array<bool, D> pick{};
+    if (semi)
+        pick = semi_coarsened_axes(g, can);
+    else
+        for (int a = 0; a < D; ++a) pick[std::size_t(a)] = can(g.axis(a));
+    std::array<Axis, D> axes = g.axes;
     bool changed = false;
-    for (auto& a : axes) {
-        const int coarse = coarsened_cells(a, ratio);
-        if (can(a) && (!semi || a.h() <= std::sqrt(2.0) * hmin)) {
-            a = a.with_nodes(coarse + 1);
+    for (int a = 0; a < D; ++a)
+        if (pick[std::size_t(a)]) {
+            axes[std::size_t(a)] = axes[std::size_t(a)].with_nodes(coarsened_cells(axes[std::size_t(a)], ratio) + 1);
             changed = true;
         }
-    }
     if (!changed) return std::nullopt;
     return Grid<D>(axes);
 }
-
-}  // namespace
-
-namespace {
 
 /// The grids of nested iteration, coarsest first: each coarsened from the next (semi: see
 /// coarsened).
@@ -101,13 +97,17 @@ std::vector<Grid<D>> grid_chain(const Grid<D>& grid, const NewtonOptions& opt, b
     return out;
 }
 
+/// Whether two grids of the same box have the same nodes per axis.
+template <int D>
+bool same_nodes(const Grid<D>& a, const Grid<D>& b) {
+    for (int d = 0; d < D; ++d)
+        if (a.axis(d).n != b.axis(d).n) return false;
+    return true;
+}
+
 template <int D>
 bool same_grids(const std::vector<Grid<D>>& a, const std::vector<Grid<D>>& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t l = 0; l < a.size(); ++l)
-        for (int d = 0; d < D; ++d)
-            if (a[l].axis(d).n != b[l].axis(d).n) return false;
-    return true;
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), same_nodes<D>);
 }
 
 }  // namespace
@@ -684,12 +684,12 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // line search, the means stalled at max|F| 0.02-0.03 from each of three starts (two
             // grids inserted), and then node values converged in 5 steps (39 finest-grid steps);
             // now 8 (seed 7's 630 36 -> 10)
-            const bool seam_trial = trial && seam_jump;
+            const bool fast_only = trial && !seam_jump;
             const bool crawl =
-                mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow) || seam_trial;
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, trial && !seam_trial, crawl);
+                mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow) || (trial && seam_jump);
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, fast_only, crawl);
             rep.newton_iterations += o.iterations;
-            o = finish(o, hist, trial && !seam_trial, crawl);
+            o = finish(o, hist, fast_only, crawl);
             // node values on a grid whose coarser neighbour converged only with the means (its
             // gap, measured on a mesh whose nodes straddled a sub-cell feature, predicted them
             // resolved) get the means from the same start when they fail, before a grid is
@@ -997,8 +997,7 @@ MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const
     const std::vector<Grid<D>> chain = grid_chain(grid, opt, true);
     const std::optional<Grid<D>> below = below_grid(grid, opt, true), below_all = below_grid(grid, opt, false);
     const bool differ = !same_grids(chain, grid_chain(grid, opt, false)) ||
-                        (chain.size() == 1 && below.has_value() && below_all.has_value() &&
-                         !same_grids(std::vector<Grid<D>>{*below}, std::vector<Grid<D>>{*below_all}));
+                        (chain.size() == 1 && below && below_all && !same_nodes(*below, *below_all));
     semi.stop_if_dropped = opt.semi_coarsening && !warm.phi && differ;
     MongeAmpereResult<D> first = solve_on_box(grid, rho, opt, cb, warm, semi);
     if (!semi.dropped) return first;

@@ -41,20 +41,28 @@ struct Prolongation1D {
 /// Whether multigrid coarsens an axis (it has at least 5 unknowns).
 inline bool can_coarsen(const Axis& a) { return a.m() >= 5; }
 
-/// The axes multigrid coarsens from grid g (semi-coarsening): those that can be coarsened and
-/// whose spacing is within sqrt(2) of the smallest such spacing. On a grid of long, thin cells
-/// the operator couples the nodes along the short side h^2 / h_min^2 times more strongly;
-/// point smoothing then leaves error that oscillates along the long side, which a coarse grid
-/// must still resolve, so only the short side is coarsened until the cells are square.
-template <int D>
-std::array<bool, D> coarsened_axes(const Grid<D>& g) {
+/// Semi-coarsening: of the axes of g that `eligible` accepts, those whose spacing is within
+/// sqrt(2) of the smallest such spacing (multigrid's levels, and nested iteration's grids with
+/// NewtonOptions::semi_coarsening).
+template <int D, class Eligible>
+std::array<bool, D> semi_coarsened_axes(const Grid<D>& g, Eligible&& eligible) {
     double hmin = std::numeric_limits<double>::infinity();
     for (int a = 0; a < D; ++a)
-        if (can_coarsen(g.axis(a))) hmin = std::min(hmin, g.axis(a).h());
+        if (eligible(g.axis(a))) hmin = std::min(hmin, g.axis(a).h());
     std::array<bool, D> out{};
     for (int a = 0; a < D; ++a)
-        out[std::size_t(a)] = can_coarsen(g.axis(a)) && g.axis(a).h() <= std::sqrt(2.0) * hmin * (1.0 + 1e-12);
+        out[std::size_t(a)] = eligible(g.axis(a)) && g.axis(a).h() <= std::sqrt(2.0) * hmin * (1.0 + 1e-12);
     return out;
+}
+
+/// The axes multigrid coarsens from grid g: semi_coarsened_axes of those that can be coarsened.
+/// On a grid of long, thin cells the operator couples the nodes along the short side
+/// h^2 / h_min^2 times more strongly; point smoothing then leaves error that oscillates along
+/// the long side, which a coarse grid must still resolve, so only the short side is coarsened
+/// until the cells are square.
+template <int D>
+std::array<bool, D> coarsened_axes(const Grid<D>& g) {
+    return semi_coarsened_axes(g, [](const Axis& a) { return can_coarsen(a); });
 }
 
 /// How one Galerkin pass along an axis combines fine stencil entries: per coarse index J its
