@@ -115,6 +115,77 @@ def test_semi_coarsened_grids_keep_the_long_cells_nodes():
 
 
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
+def test_at_a_seam_jump_the_means_after_a_failed_trial_are_a_trial_too():
+    # Reliability campaign seed 7, case 99: a sinusoid of height 265 on a 0.999 x 0.126 torus,
+    # 84 x 114 nodes, that jumps by 62 across its y seam (PeriodicityWarning). From the
+    # semi-coarsened 84 x 58 grid's mesh node values crawled after 4 steps; the means, whose
+    # quadrature points jump rho as they cross the seam, then took 22 steps and stalled at
+    # max|F| 0.02-0.06 before a grid was inserted (84 x 81), from whose mesh node values
+    # converged in 7: 33 finest-grid steps, measured. On the finest grid, where a grid can be
+    # inserted below it, the means there now end once max|F| has not halved in 3 steps: 4 + 3 +
+    # 7 = 14 steps (measured), the same grids.
+    rho = otmesh.densities.sinusoid(
+        264.993775765259,
+        35.26490341377375,
+        0.025208784077917525,
+        period=0.9992492019709274,
+        shift=0.017286385565356888,
+        y0=1.008376686462639,
+    )
+    domain = ((0.017286385565356888, 1.0165355875362843), (0.945354726267845, 1.0713986466574326))
+    m = otmesh.solve(rho, n=(84, 114), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    nodes = [tuple(level.nodes) for level in m.levels]
+    assert nodes[-3:] == [(84, 58), (84, 81), (84, 114)] and m.levels[-1].density_points == 1
+    # the means' three steps after node values' four (their 22 before), then node values' 7:
+    # under the issue's 30 with room
+    assert m.iterations <= 16
+
+
+@pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
+def test_at_a_seam_jump_means_that_converge_fast_are_kept():
+    # The other side of the rule above (reliability campaign seed 11). Case 271: a sinusoid of
+    # height 7.9 on a 2.72 x 0.717 torus, 29 x 73 nodes, jumping across its y seam: from the 29 x
+    # 37 grid's mesh node values fail after 3 steps and the means converge in 6, each step at
+    # least halving max |F| (measured: 1.3, 0.56, 0.24, 0.12, 0.0058, ...). Skipping the means
+    # there for the grid between (tried) ended in a ConvergenceError.
+    rho = otmesh.densities.sinusoid(
+        7.897925741159978,
+        4.789255791110229,
+        0.1433208526536449,
+        period=2.723469500002647,
+        shift=1.3337385222006803,
+        y0=2.1061535726161504,
+    )
+    domain = ((1.3337385222006803, 4.057208022203327), (1.7478514409820383, 2.4644557042502626))
+    m = otmesh.solve(rho, n=(29, 73), domain=domain, bc="periodic")
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    # no grid inserted before the finest (29 x 19 and 29 x 37 are nested iteration's own)
+    assert [tuple(level.nodes) for level in m.levels] == [(29, 19), (29, 37), (29, 73)]
+    assert m.levels[-1].density_points > 1 and m.iterations <= 12
+    # Case 438: a sinusoid of height 130 on an 8.59 x 0.278 torus, 32 x 27 nodes, whose means on
+    # the finest grid start with a damped step (1.1, 1.0, 0.53, 0.073, ... 1.2e-11): ended at
+    # that first step (tried), the solve converged with node values from an inserted grid's
+    # mesh, whose theta_h is 20% off the midpoint rule's mass of rho over it (4% with the means)
+    rho = otmesh.densities.sinusoid(
+        130.0615302566264,
+        66.73456497457623,
+        0.05568552220667272,
+        period=8.591828592926035,
+        shift=-0.4594859128113664,
+        y0=-0.6795070739745241,
+    )
+    m = otmesh.solve(
+        rho,
+        n=(32, 27),
+        domain=((-0.4594859128113664, 8.132342680114668), (-0.818720879491206, -0.5402932684578423)),
+        bc="periodic",
+    )
+    assert m.converged and m.levels[-1].density_points > 1 and m.iterations <= 12
+    assert [tuple(level.nodes) for level in m.levels] == [(17, 27), (23, 27), (32, 27)]  # none inserted
+
+
+@pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
 def test_a_start_the_decrease_test_crawls_from_ends_for_an_inserted_grid():
     # Reliability campaign case 731: a sinusoidal layer (10.19, 27.4) on a 2.25 x 0.13 periodic
     # box with 95 x 47 nodes (periodic in y too, where the layer is not: rho jumps by 3.6 across
@@ -362,3 +433,35 @@ def test_a_semi_coarsened_grid_below_a_single_grid_that_fails_gives_way_to_the_o
     assert [tuple(level.nodes) for level in rest] == [tuple(level.nodes) for level in alone.report.levels]
     assert m.iterations == spent.newton_iterations + alone.iterations
     assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)
+
+
+def test_a_single_grid_that_cannot_start_from_the_semi_coarsened_grids_tries_the_others():
+    # Reliability campaign seed 0, case 720: a ring of height 335 narrower than the cells across
+    # and along (about a quarter of a cell across) on a 2.09 x 0.548 box, 21 x 26 nodes of 5:1
+    # cells: one grid, nothing coarser in nested iteration. Every grid below it needs continuation
+    # in the strength, in either chain; through the semi-coarsened grids (21 x 14, then y refined
+    # alone, grids inserted) the finest grid's plain Newton failed from the 21 x 22 grid's mesh
+    # and its own continuation took 125 more steps (128 in all, measured). The solve now gives
+    # that chain up there, before continuation on the finest grid, and starts again through the
+    # grids that coarsen every axis, from whose 18 x 22 grid's mesh the means converge: 7 + 13 =
+    # 20 steps (measured).
+    rho = otmesh.densities.ring(
+        335.05553114819105, 434.88674236720476, 0.1701674708032911, centre=(1.9290296857316402, -0.3982712218547483)
+    )
+    domain = ((0.001160787690520415, 2.0869219719110834), (-0.8312974583086596, -0.2833222062364742))
+    m = otmesh.solve(rho, n=(21, 26), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert "the finest grid could not start from them" in m.message
+    levels = m.report.levels
+    # the first attempt's grids and the finest grid's steps there, listed first and skipped
+    spent = max(i for i, level in enumerate(levels) if level.skipped)
+    assert tuple(levels[0].nodes) == (21, 14) and tuple(levels[spent].nodes) == (21, 26)
+    assert all(level.skipped for level in levels[: spent + 1]) and levels[spent].continuation_steps == 0
+    # the second attempt is the solve through the other grids alone, and both attempts' steps count
+    alone = otmesh.solve(rho, n=(21, 26), domain=domain, semi_coarsening=False)
+    assert [tuple(level.nodes) for level in levels[spent + 1 :]] == [
+        tuple(level.nodes) for level in alone.report.levels
+    ]
+    assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)
+    assert m.iterations == levels[spent].newton_iterations + alone.iterations
+    assert levels[-1].continuation_steps == 0 and m.iterations < 30

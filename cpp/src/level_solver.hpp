@@ -92,6 +92,13 @@ inline constexpr int kStalledSteps = 3;
 inline constexpr int kSlowSteps = 3;
 inline constexpr double kSlowBelow = 0.1;
 
+/// A Newton call asked to (halve_within) ends once max |F| is not half of what it was
+/// kHalvingSteps steps before: progress slower than that is not Newton's, damped or quadratic,
+/// but the linear convergence of a residual that is not smooth in the mesh (the means where rho
+/// jumps across a periodic seam: see the finest grid's means in monge_ampere.cpp). The same count
+/// as the stall and slow tests'.
+inline constexpr int kHalvingSteps = 3;
+
 inline double max_abs(const Vector& v) { return otmesh::max_abs(v.data(), v.size()); }
 
 inline double norm2(const Vector& v) {
@@ -136,9 +143,10 @@ public:
     /// With fast_only, a step that is not a full one halving max |F| ends the call (status
     /// MaxIterations): a trial of a cheaper discretisation. With stop_crawling, so does a step the
     /// line search cut below kCrawlingStep (to stay untangled or to decrease ||F||_2): a start too
-    /// far for Newton (see between_grids).
+    /// far for Newton (see between_grids). With halve_within, so does a max |F| above half the
+    /// one kHalvingSteps steps before.
     Outcome newton(Vector& phi, double& s, double t, double tol, int maxit, Vector* history, double rel = 0.0,
-                   bool fast_only = false, bool stop_crawling = false) {
+                   bool fast_only = false, bool stop_crawling = false, bool halve_within = false) {
         Outcome out;
         // the state of phi may already be at hand (make_admissible, initial_s)
         if (!current_) disc_.evaluate(phi.data(), true, st_);
@@ -157,8 +165,9 @@ public:
         Vector rhs(n + 1), z(n + 1);
         Vector trial_phi(n), delta(n);
         double fprev = INFINITY;
-        int stalled = 0;  // consecutive steps the line search cut below kStalledStep
-        int slow = 0;     // consecutive full steps that halved neither norm below kSlowBelow
+        int stalled = 0;           // consecutive steps the line search cut below kStalledStep
+        int slow = 0;              // consecutive full steps that halved neither norm below kSlowBelow
+        std::vector<double> seen;  // max |F| before each step (halve_within)
         for (int it = 0;; ++it) {
             const double fmax = max_abs(st_.F), f2 = norm2(st_.F);
             out.residual = fmax;
@@ -170,6 +179,14 @@ public:
                 out.status = SolveStatus::Converged;
                 last_s_ = s;
                 return out;
+            }
+            if (halve_within) {
+                seen.push_back(fmax);
+                if (it >= kHalvingSteps && fmax > 0.5 * seen[std::size_t(it - kHalvingSteps)]) {
+                    out.status = SolveStatus::MaxIterations;
+                    last_s_ = s;
+                    return out;
+                }
             }
             if (it >= maxit) {
                 out.status = SolveStatus::MaxIterations;

@@ -395,13 +395,24 @@ std::string result_message(const MongeAmpereResult<D>& res, double rtol) {
 }
 
 /// Which grids a cold solve_on_box runs through: the semi-coarsened chain (nested_grids) or the
-/// one that coarsens every axis; with stop_if_dropped, the solve returns when the grid below the
-/// finest is dropped (its continuation fell short), setting `dropped`, so that the other chain
-/// can be tried with no more of the finest grid's steps spent than it had spent by then.
+/// one that coarsens every axis. With give_up, the solve returns where the chain has not given
+/// the finest grid a start, setting `given_up` to why, so that the other chain can be tried with
+/// no more of the finest grid's steps spent than it had spent by then: the grid below the finest
+/// is dropped (its continuation fell short), or the finest grid's plain Newton fails from the
+/// grid below it where it would continue in the strength, its costliest resort. Measured:
+/// campaign seed 0's case 720, a one-grid case whose every grid below needs continuation in
+/// either chain, took 128 finest-grid steps, 125 of them in continuation after the
+/// semi-coarsened 21 x 22 grid; the other chain's finest grid converges in 13. Tried: giving up
+/// also where a grid would be inserted below the finest (at the first, or at the second): seed
+/// 3's 300 (a sinusoid on a 0.518 x 0.117 torus whose three starts from semi-coarsened grids
+/// fail, a former failure) converged in 15 or 34 finest-grid steps instead of 54, but seed
+/// 11's 373 failed (its one inserted grid gives the start; the other chain's finest grid
+/// fails) or seed 7's 929 took 36 steps instead of 21.
 struct GridChain {
+    enum class GaveUp { No, BelowDropped, FinestStart };
     bool semi = true;
-    bool stop_if_dropped = false;
-    bool dropped = false;
+    bool give_up = false;
+    GaveUp given_up = GaveUp::No;
 };
 
 template <int D>
@@ -547,11 +558,13 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // 321 seven cells wide: on its 82 x 81 grid node values ran out at 0.42, 0.23, 0.031 of
         // max |F|; a grid was inserted below, the same 12 steps ran out at 0.036 again, and the
         // means then converged: 30 finest-grid steps)
-        auto finish = [&](typename LevelSolver<D>::Outcome out, Vector* h, bool fast_only, bool stop_crawling) {
+        auto finish = [&](typename LevelSolver<D>::Outcome out, Vector* h, bool fast_only, bool stop_crawling,
+                          bool halve_within = false) {
             const int more = std::min(opt.continuation_newton, budget - rep.newton_iterations);
             if (out.status != SolveStatus::MaxIterations || !out.contracting || more <= 0) return out;
             if (h && !h->empty()) h->pop_back();  // (the next call records the same start again)
-            const auto next = solver.newton(phi, s, 1.0, out.target, more, h, 0.0, fast_only, stop_crawling);
+            const auto next =
+                solver.newton(phi, s, 1.0, out.target, more, h, 0.0, fast_only, stop_crawling, halve_within);
             rep.newton_iterations += next.iterations;
             return next;
         };
@@ -702,14 +715,27 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                                            o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated;
             if ((means_after_means || (trial && o.status != SolveStatus::Converged)) &&
                 rep.newton_iterations < budget) {
-                // node values left Newton's fast regime (or failed): the means, as if chosen up front
+                // node values left Newton's fast regime (or failed): the means, as if chosen up front.
+                // On the finest grid at a seam jump, with a grid to insert below it, they end once
+                // max |F| has not halved in kHalvingSteps steps: their Newton converges only
+                // linearly there (see kMeshMassGap). Campaign seed 7's case 99, a sinusoid on a
+                // 0.999 x 0.126 torus, 84 x 114 nodes: from the 84 x 58 grid's mesh node values
+                // crawled after 4 steps, the means took 22 down to a stall at max|F| 0.02-0.06
+                // (2.6, 2.1, 1.9, 1.4, 1.3, 0.95, 1.2, ...), and node values converged in 7 from
+                // the inserted 84 x 81 grid's mesh: 33 finest-grid steps, now 14. Tried: without
+                // the means there, seed 11's 271 (means halving max |F| at every step) failed;
+                // ending them at their first step that is not a full one halving it, its 438
+                // (1.1, 1.0, 0.53, 0.073, ...) converged with node values, theta_h 20% off the
+                // mass of rho over its mesh against 4%; that on every grid, seed 7's 210 carried
+                // node values to the finest grid, 5.0% off against 0.85%.
+                const bool halving = finest && seam_jump && mid.has_value();
                 solver.set_points(means(phi_start));
                 phi = phi_start;
                 s = s_start;
                 o = solver.newton(phi, s, 1.0, tol, std::min(plain_max, budget - rep.newton_iterations), hist, rel,
-                                  false, mid.has_value());
+                                  false, mid.has_value(), halving);
                 rep.newton_iterations += o.iterations;
-                o = finish(o, hist, false, mid.has_value());
+                o = finish(o, hist, false, mid.has_value(), halving);
             }
             if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 // Newton does not get from the last grid's solution to this grid's: a grid between
@@ -783,8 +809,23 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 continue;
             }
         }
-        if (o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
-            opt.max_continuation_steps > 0 && rep.newton_iterations < budget) {
+        const bool continues = o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
+                               opt.max_continuation_steps > 0 && rep.newton_iterations < budget;
+        if (continues && finest && l > 0 && chain.give_up) {
+            // the finest grid does not start from this chain's grid below it: the solve returns
+            // for the other chain (solve_chains), the finest grid's steps listed as a skipped level
+            chain.given_up = GridChain::GaveUp::FinestStart;
+            rep.skipped = true;
+            rep.krylov_iterations = solver.krylov_iterations();
+            rep.density_points = solver.points();
+            rep.residual = o.residual;
+            rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            res.krylov_iterations += rep.krylov_iterations;
+            res.levels.push_back(rep);
+            res.iterations = rep.newton_iterations;
+            return res;
+        }
+        if (continues) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
             // strength is kept: it is returned if continuation does not reach t = 1.
@@ -921,8 +962,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             have_guess = false;
             predicted_gap = INFINITY;
             res.levels.push_back(rep);
-            if (chain.stop_if_dropped && l + 2 == nl) {
-                chain.dropped = true;
+            if (chain.give_up && l + 2 == nl) {
+                chain.given_up = GridChain::GaveUp::BelowDropped;
                 res.iterations = carried;
                 if (carried > 0) {  // the finest grid's steps before this grid was inserted below it
                     LevelReport spent;
@@ -981,7 +1022,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
 }
 
 /// solve_on_box through the semi-coarsened grids; a cold solve whose grid below the finest is
-/// dropped there runs again through the grids that coarsen every axis, where the two differ. Its result
+/// dropped there, or whose finest grid's plain Newton fails from that grid's solution, runs again
+/// through the grids that coarsen every axis, where the two differ (see GridChain). Its result
 /// counts the first attempt's finest-grid steps and lists its grids first, as skipped. Why: the
 /// semi-coarsened chain leaves fewer cases to continuation on the finest grid (measured in the
 /// README's reliability section), but where the cells are long along an axis that is at its
@@ -998,9 +1040,9 @@ MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const
     const std::optional<Grid<D>> below = below_grid(grid, opt, true), below_all = below_grid(grid, opt, false);
     const bool differ = !same_grids(chain, grid_chain(grid, opt, false)) ||
                         (chain.size() == 1 && below && below_all && !same_nodes(*below, *below_all));
-    semi.stop_if_dropped = opt.semi_coarsening && !warm.phi && differ;
+    semi.give_up = opt.semi_coarsening && !warm.phi && differ;
     MongeAmpereResult<D> first = solve_on_box(grid, rho, opt, cb, warm, semi);
-    if (!semi.dropped) return first;
+    if (semi.given_up == GridChain::GaveUp::No) return first;
     GridChain all;
     all.semi = false;
     MongeAmpereResult<D> res = solve_on_box(grid, rho, opt, cb, warm, all);
@@ -1012,7 +1054,10 @@ MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const
     history.insert(history.end(), res.history.begin(), res.history.end());
     res.history = std::move(history);
     res.message = result_message(res, opt.rtol) + " (after " + std::to_string(first.levels.size()) +
-                  " semi-coarsened grids, given up where the grid below the finest fell short)";
+                  " semi-coarsened grids, given up where " +
+                  (semi.given_up == GridChain::GaveUp::BelowDropped ? "the grid below the finest fell short"
+                                                                    : "the finest grid could not start from them") +
+                  ")";
     return res;
 }
 
