@@ -114,6 +114,12 @@ def test_semi_coarsened_grids_keep_the_long_cells_nodes():
     assert m.iterations <= 12
 
 
+def _campaign_torus_sinusoid(alpha1, alpha2, amplitude, period, shift, y0, y, n):
+    """The reliability campaign's sinusoid on its torus: x over one period from `shift`, y over `y`."""
+    rho = otmesh.densities.sinusoid(alpha1, alpha2, amplitude, period=period, shift=shift, y0=y0)
+    return otmesh.solve(rho, n=n, domain=((shift, shift + period), y), bc="periodic")
+
+
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
 def test_at_a_seam_jump_the_means_after_a_failed_trial_are_a_trial_too():
     # Reliability campaign seed 7, case 99: a sinusoid of height 265 on a 0.999 x 0.126 torus,
@@ -124,16 +130,16 @@ def test_at_a_seam_jump_the_means_after_a_failed_trial_are_a_trial_too():
     # converged in 7: 33 finest-grid steps, measured. On the finest grid, where a grid can be
     # inserted below it, the means there now end once max|F| has not halved in 3 steps: 4 + 3 +
     # 7 = 14 steps (measured), the same grids.
-    rho = otmesh.densities.sinusoid(
+    m = _campaign_torus_sinusoid(
         264.993775765259,
         35.26490341377375,
         0.025208784077917525,
-        period=0.9992492019709274,
-        shift=0.017286385565356888,
-        y0=1.008376686462639,
+        0.9992492019709274,
+        0.017286385565356888,
+        1.008376686462639,
+        (0.945354726267845, 1.0713986466574326),
+        (84, 114),
     )
-    domain = ((0.017286385565356888, 1.0165355875362843), (0.945354726267845, 1.0713986466574326))
-    m = otmesh.solve(rho, n=(84, 114), domain=domain, bc="periodic")
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     nodes = [tuple(level.nodes) for level in m.levels]
     assert nodes[-3:] == [(84, 58), (84, 81), (84, 114)] and m.levels[-1].density_points == 1
@@ -149,16 +155,16 @@ def test_at_a_seam_jump_means_that_converge_fast_are_kept():
     # 37 grid's mesh node values fail after 3 steps and the means converge in 6, each step at
     # least halving max |F| (measured: 1.3, 0.56, 0.24, 0.12, 0.0058, ...). Skipping the means
     # there for the grid between (tried) ended in a ConvergenceError.
-    rho = otmesh.densities.sinusoid(
+    m = _campaign_torus_sinusoid(
         7.897925741159978,
         4.789255791110229,
         0.1433208526536449,
-        period=2.723469500002647,
-        shift=1.3337385222006803,
-        y0=2.1061535726161504,
+        2.723469500002647,
+        1.3337385222006803,
+        2.1061535726161504,
+        (1.7478514409820383, 2.4644557042502626),
+        (29, 73),
     )
-    domain = ((1.3337385222006803, 4.057208022203327), (1.7478514409820383, 2.4644557042502626))
-    m = otmesh.solve(rho, n=(29, 73), domain=domain, bc="periodic")
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     # no grid inserted before the finest (29 x 19 and 29 x 37 are nested iteration's own)
     assert [tuple(level.nodes) for level in m.levels] == [(29, 19), (29, 37), (29, 73)]
@@ -166,22 +172,21 @@ def test_at_a_seam_jump_means_that_converge_fast_are_kept():
     # Case 438: a sinusoid of height 130 on an 8.59 x 0.278 torus, 32 x 27 nodes, whose means on
     # the finest grid start with a damped step (1.1, 1.0, 0.53, 0.073, ... 1.2e-11): ended at
     # that first step (tried), the solve converged with node values from an inserted grid's
-    # mesh, whose theta_h is 20% off the midpoint rule's mass of rho over it (4% with the means)
-    rho = otmesh.densities.sinusoid(
+    # mesh, whose theta_h is 20% off the quadrature of rho over it (4% with the means)
+    m = _campaign_torus_sinusoid(
         130.0615302566264,
         66.73456497457623,
         0.05568552220667272,
-        period=8.591828592926035,
-        shift=-0.4594859128113664,
-        y0=-0.6795070739745241,
-    )
-    m = otmesh.solve(
-        rho,
-        n=(32, 27),
-        domain=((-0.4594859128113664, 8.132342680114668), (-0.818720879491206, -0.5402932684578423)),
-        bc="periodic",
+        8.591828592926035,
+        -0.4594859128113664,
+        -0.6795070739745241,
+        (-0.818720879491206, -0.5402932684578423),
+        (32, 27),
     )
     assert m.converged and m.levels[-1].density_points > 1 and m.iterations <= 12
+    # theta_h against m.theta, the Gauss quadrature of rho over the mesh's cells: 4% off with the
+    # means, 20% with node values (measured); 10% tells the two apart
+    assert abs(m.theta_h / m.theta - 1.0) < 0.1
     assert [tuple(level.nodes) for level in m.levels] == [(17, 27), (23, 27), (32, 27)]  # none inserted
 
 
