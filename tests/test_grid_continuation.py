@@ -114,10 +114,10 @@ def test_semi_coarsened_grids_keep_the_long_cells_nodes():
     assert m.iterations <= 12
 
 
-def _campaign_torus_sinusoid(alpha1, alpha2, amplitude, period, shift, y0, y, n):
+def _campaign_torus_sinusoid(alpha1, alpha2, amplitude, period, shift, y0, y, n, **options):
     """The reliability campaign's sinusoid on its torus: x over one period from `shift`, y over `y`."""
     rho = otmesh.densities.sinusoid(alpha1, alpha2, amplitude, period=period, shift=shift, y0=y0)
-    return otmesh.solve(rho, n=n, domain=((shift, shift + period), y), bc="periodic")
+    return otmesh.solve(rho, n=n, domain=((shift, shift + period), y), bc="periodic", **options)
 
 
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
@@ -141,11 +141,51 @@ def test_at_a_seam_jump_the_means_after_a_failed_trial_are_a_trial_too():
         (84, 114),
     )
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
-    nodes = [tuple(level.nodes) for level in m.levels]
+    nodes = [tuple(level.nodes) for level in m.levels if not level.skipped]
     assert nodes[-3:] == [(84, 58), (84, 81), (84, 114)] and m.levels[-1].density_points == 1
-    # the means' three steps after node values' four (their 22 before), then node values' 7:
-    # under the issue's 30 with room
-    assert m.iterations <= 16
+    # Before the grid is inserted, the other chain is tried (see the next test): its finest
+    # grid's node values do not halve max|F| in 3 steps (5.4, 4.0, 3.3, 2.2, 2.5), and that
+    # trial ends there, its grids listed as skipped and its steps counted on the finest grid:
+    # 18 finest-grid steps in all (measured), under the issue's 30 with room
+    trial = [tuple(level.nodes) for level in m.levels if level.skipped]
+    assert trial[-1] == (71, 96) and (84, 114) not in trial
+    assert m.iterations <= 20
+
+
+@pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
+def test_where_a_grid_would_be_inserted_below_the_finest_the_other_chain_is_tried():
+    # Reliability campaign seed 3, case 300: a sinusoid of height 297 on a 0.518 x 0.117 torus,
+    # 128 x 96 nodes, jumping across its y seam. From the semi-coarsened 128 x 49 grid's mesh
+    # the finest grid's node values and then its means fail (13 steps); grids were then inserted
+    # (128 x 69, then 128 x 81, refining y alone), from whose meshes they failed again, and the
+    # solve gave up the chain and converged through the other one: 54 finest-grid steps,
+    # measured. Now, at the first grid to be inserted below the finest, the other chain is tried
+    # (its grids, then the finest grid's first Newton call, kept if it halves max|F| every 3
+    # steps): node values converge in 9 from its 65 x 49 grid (4.6, 3.2, 2.6, 1.5, 0.67, 0.21,
+    # 0.017, ...), 13 + 9 = 22 steps.
+    args = (
+        296.9169740462666,
+        51.9929824962483,
+        0.023451929689864644,
+        0.5184798240253146,
+        0.008083029954467413,
+        1.8466950375006967,
+        (1.788065213276035, 1.9053248617253582),
+        (128, 96),
+    )
+    m = _campaign_torus_sinusoid(*args)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    assert "given up where a grid would be inserted below the finest" in m.message
+    alone = _campaign_torus_sinusoid(*args, semi_coarsening=False)
+    # the trial is the other chain's solve, unchanged where its first call converges: the same
+    # grids after the skipped ones, the same mesh bit for bit
+    levels = m.levels
+    spent = max(i for i, level in enumerate(levels) if level.skipped)
+    assert [tuple(level.nodes) for level in levels[: spent + 1]][-2:] == [(128, 49), (128, 96)]
+    assert [tuple(level.nodes) for level in levels[spent + 1 :]] == [tuple(level.nodes) for level in alone.levels]
+    assert np.array_equal(m.x, alone.x) and np.array_equal(m.y, alone.y)
+    # every finest-grid step counted: the semi-coarsened chain's, then the other's
+    assert m.iterations == levels[spent].newton_iterations + alone.iterations and m.iterations < 30
 
 
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")

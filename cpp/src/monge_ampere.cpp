@@ -408,12 +408,45 @@ std::string result_message(const MongeAmpereResult<D>& res, double rtol) {
 /// fail, a former failure) converged in 15 or 34 finest-grid steps instead of 54, but seed
 /// 11's 373 failed (its one inserted grid gives the start; the other chain's finest grid
 /// fails) or seed 7's 929 took 36 steps instead of 21.
+///
+/// With `trial` (the other chain, tried where the semi-coarsened chain would insert a grid below
+/// the finest for the first time), the finest grid gets one Newton call, ended once max |F| has not
+/// halved in kHalvingSteps steps: if it does not converge, the solve returns (given_up FinestStart)
+/// and the semi-coarsened chain goes on with its inserted grid, the trial's finest-grid steps
+/// counted; if it does, that is the solve (given_up OtherChain for the semi-coarsened one). Why: a
+/// grid inserted there refines only the semi-coarsened axes, and its start can fail as the first
+/// did, while the other chain's grid below the finest is another start. Measured on campaigns 2-D
+/// seeds 0, 7, 3, 11: seed 3's 300 (three starts from semi-coarsened grids failing, 45 finest-grid
+/// steps, before the other chain's 9) 54 -> 22; the trials that fail cost 13 other cases 1-6 steps,
+/// the slowest now 26. Without the halving rule on the trial's call, seed 7's 99 took 21 instead of
+/// 18 (a trial crawling from 5.4 to 2.2 and back to 2.8, then converging in 13) and seed 3's 313
+/// 26, not 22.
 struct GridChain {
-    enum class GaveUp { No, BelowDropped, FinestStart };
+    enum class GaveUp { No, BelowDropped, FinestStart, OtherChain };
     bool semi = true;
     bool give_up = false;
+    bool trial = false;
+    bool tried = false;  // (the other chain has been tried: once per solve)
     GaveUp given_up = GaveUp::No;
 };
+
+/// The result of a solve through the other chain after the semi-coarsened one gave up: the
+/// first attempt's grids listed first, as skipped, its finest-grid steps and Krylov iterations
+/// counted, its history first, and the message saying why (`why`).
+template <int D>
+MongeAmpereResult<D> after_first_chain(MongeAmpereResult<D> first, MongeAmpereResult<D> res, const std::string& why,
+                                       double rtol) {
+    for (LevelReport& r : first.levels) r.skipped = true;
+    res.levels.insert(res.levels.begin(), first.levels.begin(), first.levels.end());
+    res.iterations += first.iterations;
+    res.krylov_iterations += first.krylov_iterations;
+    Vector history = std::move(first.history);
+    history.insert(history.end(), res.history.begin(), res.history.end());
+    res.history = std::move(history);
+    res.message = result_message(res, rtol) + " (after " + std::to_string(first.levels.size()) +
+                  " semi-coarsened grids, given up where " + why + ")";
+    return res;
+}
 
 template <int D>
 MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const NewtonOptions& opt,
@@ -568,6 +601,29 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             rep.newton_iterations += next.iterations;
             return next;
         };
+        // the finest grid's report so far, as a skipped level (its steps and Krylov iterations)
+        auto skipped_finest = [&](double residual) {
+            LevelReport r = rep;
+            r.skipped = true;
+            r.krylov_iterations = solver.krylov_iterations();
+            r.density_points = solver.points();
+            r.residual = residual;
+            r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            return r;
+        };
+        auto give_up_finest = [&](double residual) {
+            chain.given_up = GridChain::GaveUp::FinestStart;
+            rep = skipped_finest(residual);
+            res.krylov_iterations += rep.krylov_iterations;
+            res.levels.push_back(rep);
+            res.iterations = rep.newton_iterations;
+            return res;
+        };
+        // a trial of this chain (see GridChain): the finest grid's first Newton call has failed
+        const auto trial_failed = [&](const typename LevelSolver<D>::Outcome& out) {
+            return chain.trial && finest && out.status != SolveStatus::Converged &&
+                   out.status != SolveStatus::Stagnated;
+        };
         // auto sampling: rho's means over the dual cells of the start's mesh are compared with its
         // node values; a grid where they differ by more than kResolvedGap averages. The gap falls
         // as h^2 on resolved densities, so a grid whose coarser neighbour predicts a gap below
@@ -700,9 +756,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             const bool fast_only = trial && !seam_jump;
             const bool crawl =
                 mid.has_value() || (auto_points && solver.points() == 1 && !trial && !follow) || (trial && seam_jump);
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, fast_only, crawl);
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, rel, fast_only, crawl, chain.trial && finest);
             rep.newton_iterations += o.iterations;
-            o = finish(o, hist, fast_only, crawl);
+            o = finish(o, hist, fast_only, crawl, chain.trial && finest);
+            if (trial_failed(o)) return give_up_finest(o.residual);
             // node values on a grid whose coarser neighbour converged only with the means (its
             // gap, measured on a mesh whose nodes straddled a sub-cell feature, predicted them
             // resolved) get the means from the same start when they fail, before a grid is
@@ -740,7 +797,37 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 // Newton does not get from the last grid's solution to this grid's: a grid between
                 // them first, and this one from its solution (instead of the other sampling or
-                // continuation here)
+                // continuation here); the first time below the finest grid of the semi-coarsened
+                // chain, a trial of the other chain first (see GridChain)
+                if (finest && chain.semi && chain.give_up && !chain.tried) {
+                    chain.tried = true;
+                    GridChain other;
+                    other.semi = false;
+                    other.give_up = true;
+                    other.trial = true;
+                    MongeAmpereResult<D> alt = solve_on_box(grid, rho, opt, cb, warm_start, other);
+                    if (other.given_up == GridChain::GaveUp::No && alt.status == SolveStatus::Converged) {
+                        chain.given_up = GridChain::GaveUp::OtherChain;
+                        MongeAmpereResult<D> first;
+                        first.levels = std::move(res.levels);
+                        first.levels.push_back(skipped_finest(o.residual));
+                        first.iterations = rep.newton_iterations;
+                        first.krylov_iterations = res.krylov_iterations + first.levels.back().krylov_iterations;
+                        first.history = std::move(res.history);
+                        return after_first_chain(std::move(first), std::move(alt),
+                                                 "a grid would be inserted below the finest; the finest grid "
+                                                 "started from the other grids",
+                                                 opt.rtol);
+                    }
+                    // (the trial's grids listed here as skipped; its finest-grid steps are this
+                    // grid's, as the steps before an inserted grid are)
+                    if (!alt.levels.empty() && alt.levels.back().nodes == rep.nodes) alt.levels.pop_back();
+                    for (LevelReport& r : alt.levels) r.skipped = true;
+                    res.levels.insert(res.levels.end(), alt.levels.begin(), alt.levels.end());
+                    res.krylov_iterations += alt.krylov_iterations;
+                    res.history.insert(res.history.end(), alt.history.begin(), alt.history.end());
+                    rep.newton_iterations += alt.iterations;
+                }
                 if (finest) {
                     carried = rep.newton_iterations;
                 } else {
@@ -775,9 +862,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // whose steps count) or a coarser path to follow, and the other sampling is then not
             // tried (the path is cheaper)
             const bool quit = below.has_value() || follow;
-            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, quit);
+            o = solver.newton(phi, s, 1.0, tol, first_max(), hist, 0.0, false, quit, chain.trial && finest);
             rep.newton_iterations += o.iterations;
-            o = finish(o, hist, false, quit);
+            o = finish(o, hist, false, quit, chain.trial && finest);
+            if (trial_failed(o)) return give_up_finest(o.residual);
             // (a stall at the rounding level is retried too: the other sampling's level differs)
             if (!follow && o.status != SolveStatus::Converged && resample(phi, s, phi_start, 0.0, true)) {
                 o = solver.newton(phi, s, 1.0, tol, second_max(), hist, 0.0, false, quit);
@@ -811,20 +899,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         }
         const bool continues = o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated &&
                                opt.max_continuation_steps > 0 && rep.newton_iterations < budget;
-        if (continues && finest && l > 0 && chain.give_up) {
-            // the finest grid does not start from this chain's grid below it: the solve returns
-            // for the other chain (solve_chains), the finest grid's steps listed as a skipped level
-            chain.given_up = GridChain::GaveUp::FinestStart;
-            rep.skipped = true;
-            rep.krylov_iterations = solver.krylov_iterations();
-            rep.density_points = solver.points();
-            rep.residual = o.residual;
-            rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-            res.krylov_iterations += rep.krylov_iterations;
-            res.levels.push_back(rep);
-            res.iterations = rep.newton_iterations;
-            return res;
-        }
+        // the finest grid does not start from this chain's grid below it: the solve returns for
+        // the other chain (solve_chains), the finest grid's steps listed as a skipped level
+        if (continues && finest && l > 0 && chain.give_up) return give_up_finest(o.residual);
         if (continues) {
             // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
             // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
@@ -1042,23 +1119,15 @@ MongeAmpereResult<D> solve_chains(const Grid<D>& grid, const Density& rho, const
                         (chain.size() == 1 && below && below_all && !same_nodes(*below, *below_all));
     semi.give_up = opt.semi_coarsening && !warm.phi && differ;
     MongeAmpereResult<D> first = solve_on_box(grid, rho, opt, cb, warm, semi);
-    if (semi.given_up == GridChain::GaveUp::No) return first;
+    if (semi.given_up == GridChain::GaveUp::No || semi.given_up == GridChain::GaveUp::OtherChain) return first;
     GridChain all;
     all.semi = false;
     MongeAmpereResult<D> res = solve_on_box(grid, rho, opt, cb, warm, all);
-    for (LevelReport& r : first.levels) r.skipped = true;
-    res.levels.insert(res.levels.begin(), first.levels.begin(), first.levels.end());
-    res.iterations += first.iterations;
-    res.krylov_iterations += first.krylov_iterations;
-    Vector history = first.history;
-    history.insert(history.end(), res.history.begin(), res.history.end());
-    res.history = std::move(history);
-    res.message = result_message(res, opt.rtol) + " (after " + std::to_string(first.levels.size()) +
-                  " semi-coarsened grids, given up where " +
-                  (semi.given_up == GridChain::GaveUp::BelowDropped ? "the grid below the finest fell short"
-                                                                    : "the finest grid could not start from them") +
-                  ")";
-    return res;
+    return after_first_chain(std::move(first), std::move(res),
+                             semi.given_up == GridChain::GaveUp::BelowDropped
+                                 ? "the grid below the finest fell short"
+                                 : "the finest grid could not start from them",
+                             opt.rtol);
 }
 
 template <int D>

@@ -304,9 +304,10 @@ def solve(
         from each other; with them shared, continuation in the strength runs on a coarser grid
         and the finer ones start from its solution (the reliability campaign's slowest cases:
         122-171 finest-grid Newton steps -> 7-13). Where the grid below the finest then falls
-        short, the solve starts again through the grids that coarsen every axis
-        (``report.levels`` lists the first ones as skipped, ``iterations`` counts both).
-        False: those grids alone.
+        short, or the finest grid cannot start from that chain's grids, the solve starts again
+        through the grids that coarsen every axis, and where a grid would first be inserted
+        below the finest, it tries them first (``report.levels`` lists the first ones as
+        skipped, ``iterations`` counts both). False: those grids alone.
     coarse_rtol : float
         Target on the coarser grids (1e-4: far below the difference between consecutive grids'
         solutions, which the next grid's first Newton steps remove anyway). A coarser grid that
