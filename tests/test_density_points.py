@@ -323,6 +323,26 @@ def test_node_values_whose_mesh_misses_rhos_mass_give_way_to_the_means():
     assert m.iterations < 30
 
 
+def test_a_coarse_grids_node_values_that_miss_rhos_mass_give_way_to_continuation_with_the_means():
+    # Reliability campaign seed 21, case 385: a bump of height 164, a sixth of a cell wide along x,
+    # on a 4.25 x 0.186 box, 37 x 27 nodes (cells 17:1). The semi-coarsened 19 x 27 grid's node
+    # values converged, weighing rho's mass 2.6% off theta_h |box| on their mesh; the means failed
+    # from that mesh at once, the node values stood, and the finest grid, which needs the means,
+    # started from a map that does not see the bump: 81 finest-grid steps, 76 of them in
+    # continuation (measured). That grid now continues in the strength with the means (coarse
+    # steps, a quarter of the finest grid's cost each), and the finest grid converges from the
+    # chain in 9 (measured).
+    rho = D.ring(163.89144470804928, 2916.9018425329414, 0.0, centre=(3.7735485347065274, -0.22904857257358688))
+    domain = ((-0.023376817214965318, 4.230199773416873), (-0.24822925349792913, -0.062435602591801115))
+    m = otmesh.solve(rho, n=(37, 27), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    first = m.levels[0]
+    assert tuple(first.nodes) == (19, 27) and first.density_points > 1 and first.continuation_steps > 0
+    assert m.levels[-1].continuation_steps == 0 and m.iterations < 15
+    # the means' solution weighs rho's mass over its mesh as theta_h says (0.7% measured)
+    assert abs(m.theta_h / m.theta - 1.0) < 0.02
+
+
 def test_node_values_that_weigh_rhos_mass_are_kept():
     # The other side of the same test: a ring the grid resolves (height 10, 1/200 of the box
     # wide at radius 0.25, 129^2) keeps node values on its finest grid (the midpoint rule over the

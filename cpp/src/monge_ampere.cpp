@@ -192,8 +192,9 @@ constexpr double kMassGap = 0.2;
 /// Node values that converged on a grid (auto sampling, cold) are kept only if the midpoint
 /// rule's integral of rho over the cells of their mesh is within kMeshMassGap of theta_h |box|
 /// (|log| of the ratio; one density evaluation per cell); else the means are solved from the
-/// grid's adapted start (from the node values' mesh on a grid started from the identity), and
-/// the node values stand if they do not converge. Measured on the reliability campaign (seed 0):
+/// grid's adapted start (from the node values' mesh on a grid started from the identity); if
+/// they do not converge, a coarser grid continues in the strength with the means, and the node
+/// values stand if neither converges. Measured on the reliability campaign (seed 0):
 /// resolved densities 0.0002-0.0013; the converged node values whose theta_h was 16-50% below
 /// the mean of rho over their mesh (by 3-point Gauss quadrature; the feature between the nodes
 /// of a mesh that adapted to the node values: cases 140, 418, 665, 73, 949, 920) 0.023-0.36;
@@ -968,7 +969,33 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                                   false, true);
                 rep.newton_iterations += o.iterations;
                 o = finish(o, hist, false, true);
-                if (o.status != SolveStatus::Converged) {
+                // On a coarser grid, node values that miss rho's mass are no start for the next
+                // grids (their map does not see the feature): where the means do not start from
+                // their mesh either, continuation in the strength with the means, kept if it
+                // reaches t = 1. Campaign seed 21's case 385, a bump of height 164 a sixth of a
+                // cell wide along x on a 4.25 x 0.186 box, 37 x 27 nodes: the 19 x 27 grid's node
+                // values converged with a mass gap of 0.026, the means failed from their mesh at
+                // once, and the finest grid, which needs the means, took 81 steps, 76 of them in
+                // continuation; with the 19 x 27 grid's continuation (4 steps, 36 coarse Newton
+                // steps), 9.
+                bool replaced = false;
+                if (o.status != SolveStatus::Converged && !finest && opt.max_continuation_steps > 0 &&
+                    rep.newton_iterations < budget) {
+                    solver.set_points(means(filled(g.size(), 0.0)));
+                    solver.set_base({});
+                    StrengthPath<D> cont = continue_in_strength(solver, g, opt, tol, budget, rep.newton_iterations,
+                                                                follow ? &grids[std::size_t(l - 1)] : nullptr, path);
+                    if (cont.reached) {
+                        phi = std::move(cont.phi);
+                        s = cont.s;
+                        base.clear();
+                        o = cont.last;
+                        this_path = std::move(cont.path);
+                        rep.continuation_steps += cont.steps;
+                        replaced = true;
+                    }
+                }
+                if (o.status != SolveStatus::Converged && !replaced) {
                     // the node values' solution stands (converged, valid; theta_h as it was)
                     solver.set_points(1);
                     phi = std::move(kept_phi);
