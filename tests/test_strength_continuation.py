@@ -33,19 +33,17 @@ def test_continuation_halves_the_step_that_failed():
 
 
 def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
-    # Reliability campaign case 269: a bump of height 370 on a 0.772 x 5.57 box, 96 x 122 nodes.
-    # The 25 x 32 grid (after three grids inserted below it) runs continuation and falls short of
-    # t = 1 (286 Newton steps, 14 continuation steps, measured). The 49 x 62
-    # grid after it starts from the identity: it used to continue from t = 0 on its own path; it
-    # now steps through the failed grid's path as far as that went and on from there, and
-    # converges (133 steps, 12 continuation steps, measured), and the finer grids from its
-    # solution (9 finest-grid steps). (Campaign case 220, this test's case before, no longer has
-    # a grid that falls short: its coarsest grid's node values, which miss the front's mass,
-    # give way to continuation with the means there, kMassGap.)
-    rho = D.ring(370.216, 1570.32, 0.0, centre=(2.40769, 6.64907))
-    domain = ((1.708987747328683, 2.4813550608090127), (1.4263654316295757, 6.99162897314711))
-    # (through the grids that coarsen every axis, where this was measured)
-    m = otmesh.solve(rho, n=(96, 122), domain=domain, semi_coarsening=False)
+    # Reliability campaign seed 7, case 68: a bump of height 475 on a 1.51 x 0.203 box, 62 x 80
+    # nodes (cells 4.7:1). The semi-coarsened 17 x 21 grid runs continuation and falls short of
+    # t = 1 (244 Newton steps, 11 continuation steps, measured). The 32 x 21 grid after it starts
+    # from the identity: it steps through the failed grid's path as far as that went and on from
+    # there, and converges (124 steps, 11 continuation steps, measured), and the finer grids from
+    # its solution (8 finest-grid steps). (Campaign cases 220 and 269, this test's cases before,
+    # no longer have a grid that falls short: a coarse grid's node values that miss the feature's
+    # mass give way to continuation with the means there, kMassGap and kMeshMassGap.)
+    rho = D.ring(475.38687898783047, 4959.172796347864, 0.0, centre=(1.209907692833886, -1.6391389019981477))
+    domain = ((0.8263275448497112, 2.3391769151753534), (-1.6798828968924835, -1.4764685995039435))
+    m = otmesh.solve(rho, n=(62, 80), domain=domain)
     assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
     assert m.iterations < 30
     # a grid whose continuation fell short, then one that continued along its path and converged
@@ -56,12 +54,10 @@ def test_a_grid_after_a_failed_one_follows_its_path_as_far_as_it_went():
     ]
     assert len(pairs) == 1
     (failed, follower) = pairs[0]
-    assert tuple(follower.nodes) == (49, 62)
+    assert tuple(failed.nodes) == (17, 21) and tuple(follower.nodes) == (32, 21)
     # the path saved it Newton steps: the same grid's own continuation from the identity takes
-    # more (measured: 133 along the path, 145 alone in 11 continuation steps; before the density
-    # model was limited inside continuation, kDensityTrust, 177 along the path, and alone it did
-    # not reach t = 1 within the finest grid's 200 steps)
-    alone = otmesh.solve(rho, n=(49, 62), domain=domain, nested=False, check=False)
+    # more (measured: 124 along the path, 134 alone in 11 continuation steps)
+    alone = otmesh.solve(rho, n=(32, 21), domain=domain, nested=False, check=False)
     assert alone.levels[-1].continuation_steps > 0
     assert follower.newton_iterations < alone.iterations
 
