@@ -602,23 +602,18 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             rep.newton_iterations += next.iterations;
             return next;
         };
-        // the finest grid's report so far, as a skipped level (its steps and Krylov iterations)
-        auto skipped_finest = [&](double residual) {
-            LevelReport r = rep;
-            r.skipped = true;
-            r.krylov_iterations = solver.krylov_iterations();
-            r.density_points = solver.points();
-            r.residual = residual;
-            r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-            return r;
-        };
+        // the solve so far, returned with the finest grid's steps listed as a skipped level
         auto give_up_finest = [&](double residual) {
             chain.given_up = GridChain::GaveUp::FinestStart;
-            rep = skipped_finest(residual);
+            rep.skipped = true;
+            rep.krylov_iterations = solver.krylov_iterations();
+            rep.density_points = solver.points();
+            rep.residual = residual;
+            rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
             res.krylov_iterations += rep.krylov_iterations;
             res.levels.push_back(rep);
             res.iterations = rep.newton_iterations;
-            return res;
+            return std::move(res);
         };
         // a trial of this chain (see GridChain): the finest grid's first Newton call has failed
         const auto trial_failed = [&](const typename LevelSolver<D>::Outcome& out) {
@@ -808,13 +803,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                     other.trial = true;
                     MongeAmpereResult<D> alt = solve_on_box(grid, rho, opt, cb, warm_start, other);
                     if (other.given_up == GridChain::GaveUp::No && alt.status == SolveStatus::Converged) {
+                        MongeAmpereResult<D> first = give_up_finest(o.residual);
                         chain.given_up = GridChain::GaveUp::OtherChain;
-                        MongeAmpereResult<D> first;
-                        first.levels = std::move(res.levels);
-                        first.levels.push_back(skipped_finest(o.residual));
-                        first.iterations = rep.newton_iterations;
-                        first.krylov_iterations = res.krylov_iterations + first.levels.back().krylov_iterations;
-                        first.history = std::move(res.history);
                         return after_first_chain(std::move(first), std::move(alt),
                                                  "a grid would be inserted below the finest; the finest grid "
                                                  "started from the other grids",
@@ -903,23 +893,31 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // the finest grid does not start from this chain's grid below it: the solve returns for
         // the other chain (solve_chains), the finest grid's steps listed as a skipped level
         if (continues && finest && l > 0 && chain.give_up) return give_up_finest(o.residual);
-        if (continues) {
-            // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), within
-            // what is left of this grid's Newton steps. The plain iterate (phi, s) at full
-            // strength is kept: it is returned if continuation does not reach t = 1.
-            const int plain_points = solver.points();
+        // continuation in the strength t from the identity map (t = 0, phi = 0, s = 0), with the
+        // means (auto sampling), within what is left of this grid's Newton steps; adopt takes its
+        // solution at t = 1
+        auto continue_with_means = [&] {
             if (auto_points) solver.set_points(means(filled(g.size(), 0.0)));
             solver.set_base({});
-            StrengthPath<D> cont = continue_in_strength(solver, g, opt, tol, budget, rep.newton_iterations,
-                                                        follow ? &grids[std::size_t(l - 1)] : nullptr, path);
+            return continue_in_strength(solver, g, opt, tol, budget, rep.newton_iterations,
+                                        follow ? &grids[std::size_t(l - 1)] : nullptr, path);
+        };
+        auto adopt = [&](StrengthPath<D>& cont) {
+            phi = std::move(cont.phi);
+            s = cont.s;
+            base.clear();
+            o = cont.last;
+        };
+        if (continues) {
+            // The plain iterate (phi, s) at full strength is kept: it is returned if continuation
+            // does not reach t = 1.
+            const int plain_points = solver.points();
+            StrengthPath<D> cont = continue_with_means();
             this_path = std::move(cont.path);
             if (cont.tangled > 0) rep.tangled_solution = cont.tangled;
             rep.continuation_steps = cont.steps;
             if (cont.reached && (unrepresented || !(cont.last.residual > o.residual))) {
-                phi = std::move(cont.phi);
-                s = cont.s;
-                base.clear();
-                o = cont.last;
+                adopt(cont);
             } else {
                 // keep the plain iterate, whose residual at t = 1 is known (o.residual), with the
                 // sampling it was computed with
@@ -981,15 +979,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 bool replaced = false;
                 if (o.status != SolveStatus::Converged && !finest && opt.max_continuation_steps > 0 &&
                     rep.newton_iterations < budget) {
-                    solver.set_points(means(filled(g.size(), 0.0)));
-                    solver.set_base({});
-                    StrengthPath<D> cont = continue_in_strength(solver, g, opt, tol, budget, rep.newton_iterations,
-                                                                follow ? &grids[std::size_t(l - 1)] : nullptr, path);
+                    StrengthPath<D> cont = continue_with_means();
                     if (cont.reached) {
-                        phi = std::move(cont.phi);
-                        s = cont.s;
-                        base.clear();
-                        o = cont.last;
+                        adopt(cont);
                         this_path = std::move(cont.path);
                         rep.continuation_steps += cont.steps;
                         replaced = true;
