@@ -343,6 +343,27 @@ def test_a_coarse_grids_node_values_that_miss_rhos_mass_give_way_to_continuation
     assert abs(m.theta_h / m.theta - 1.0) < 0.02
 
 
+def test_a_coarse_grids_failed_continuation_retests_the_means_on_its_last_mesh():
+    # Reliability campaign seed 23, case 968: a bump of height 334 whose width (0.019) is a tenth
+    # of a cell along y, 0.044 from the box's side, on a 0.203 x 3.41 box, 50 x 20 nodes (cells
+    # 43:1). The means' 7 points per axis were resolved on the uniform mesh (the 7- and 9-point
+    # means of rho over each cell differ by at most 0.4%, kResolvedGap 5%), but continuation with
+    # them stalled on every grid below the finest (26 x 20, 36 x 20, 42 x 20; 150-220 Newton steps
+    # each), and the finest grid ran its own: 161 finest-grid steps (measured). On the last mesh
+    # of the 26 x 20 grid's path, its cells moved towards the bump, the test asks for 15 points;
+    # the next grid's means take them, its continuation converges, and the finest grid converges
+    # from it in 8 steps (measured).
+    rho = D.ring(333.7402301234217, 2716.3226206992317, 0.0, centre=(1.6683602476247243, 0.3652226012798361))
+    domain = ((1.546923743913736, 1.7500503629012538), (0.32104104729500804, 3.735498755950439))
+    m = otmesh.solve(rho, n=(50, 20), domain=domain)
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    first, below = m.levels[0], m.levels[-2]
+    assert tuple(first.nodes) == (26, 20) and first.skipped and first.continuation_steps > 0
+    # the next grid's means take at least the retested points (sub-cells no longer than theirs)
+    assert below.converged and below.density_points > 7
+    assert m.levels[-1].continuation_steps == 0 and m.iterations < 15
+
+
 def test_node_values_that_weigh_rhos_mass_are_kept():
     # The other side of the same test: a ring the grid resolves (height 10, 1/200 of the box
     # wide at radius 0.25, 129^2) keeps node values on its finest grid (the midpoint rule over the

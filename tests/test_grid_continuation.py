@@ -189,6 +189,32 @@ def test_where_a_grid_would_be_inserted_below_the_finest_the_other_chain_is_trie
 
 
 @pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
+def test_at_a_seam_jump_the_finest_grids_means_that_stalled_are_not_tried_from_its_next_start():
+    # Reliability campaign seed 22, case 866: a sinusoid of height 64 on a 0.227 x 0.459 torus,
+    # 70 x 72 nodes, jumping across its y seam. The finest grid's node values crawled from the
+    # 36 x 72 grid's mesh (4 steps) and its means stalled at max|F| 0.06-0.07 (10 steps); the
+    # other chain's trial failed (3); from the inserted 50 x 72 grid's mesh node values crawled
+    # (4) and the means stalled again at 0.059 (9), and node values converged from the 59 x 72
+    # grid's mesh (5-6): 35 finest-grid steps, measured. The means are now not tried again
+    # after that first stall: 26 steps (measured), the same grids and the same mesh's sampling.
+    m = _campaign_torus_sinusoid(
+        64.05478200866122,
+        10.239714245927605,
+        0.09171434269430398,
+        0.22710470167753175,
+        -1.2390140512917203,
+        -1.5387231049681438,
+        (-1.7680089617039036, -1.3094372482323837),
+        (70, 72),
+    )
+    assert m.converged and m.residual <= 1e-10 and m.invalid_cells == 0
+    nodes = [tuple(level.nodes) for level in m.levels if not level.skipped]
+    assert nodes[-3:] == [(50, 72), (59, 72), (70, 72)] and m.levels[-1].density_points == 1
+    # 35 before; the 9 steps of the second stall saved
+    assert m.iterations <= 27
+
+
+@pytest.mark.filterwarnings("ignore::otmesh.errors.PeriodicityWarning")
 def test_at_a_seam_jump_means_that_converge_fast_are_kept():
     # The other side of the rule above (reliability campaign seed 11). Case 271: a sinusoid of
     # height 7.9 on a 2.72 x 0.717 torus, 29 x 73 nodes, jumping across its y seam: from the 29 x

@@ -485,7 +485,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     // rho jumps across a periodic seam (see kMeshMassGap)
     const bool seam_jump = opt.density_points == 0 && !seam_jumps<D>(grid, rho).empty();
     int coarser_points = 1;  // how the last grid that converged sampled rho at its end
-    // the sub-cells' length along the longest cell axis of that grid's means (inf: node values)
+    // the sub-cells' length along the longest cell axis of that grid's means (inf: node values),
+    // or shorter, as a dropped grid's continuation asked (see retest_means)
     double coarser_sub_cell = INFINITY;
     MongeAmpereResult<D> res;
     res.grid = grid;
@@ -506,6 +507,9 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
     std::vector<double> own_residual(grids.size() - 1, -1.0);
     std::vector<int> own_points(grids.size() - 1, 1);
     int inserted = 0, carried = 0;  // (inserted: since the last grid of nested iteration itself)
+    // the finest grid's means, at a seam jump with a grid to insert below it, ended short of
+    // converging from an earlier start (they are not tried again from the next)
+    bool finest_means_stalled = false;
     for (int l = 0; l < nl; ++l) {
         if (pending) {
             grids.insert(grids.begin() + l, *pending);
@@ -560,15 +564,20 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         // auto sampling's means on this grid: the points per axis, tested once, on the first
         // mesh they are needed at (0: not yet)
         int means_points = 0;
+        // the most points per axis this grid affords (kDensitySampleBudget samples over it)
+        auto most_points = [&] {
+            int most = kAutoDensityPoints;
+            auto samples = [&](int p) {
+                double q = 1.0;
+                for (int m : dual_cell_points(g, p)) q *= m;
+                return double(g.size()) * q;
+            };
+            while (most + 2 <= kMaxAutoDensityPoints && samples(most + 2) <= kDensitySampleBudget) most += 2;
+            return most;
+        };
         auto means = [&](const Vector& at) {
             if (means_points == 0) {
-                int most = kAutoDensityPoints;  // (the most this grid affords)
-                auto samples = [&](int p) {
-                    double q = 1.0;
-                    for (int m : dual_cell_points(g, p)) q *= m;
-                    return double(g.size()) * q;
-                };
-                while (most + 2 <= kMaxAutoDensityPoints && samples(most + 2) <= kDensitySampleBudget) most += 2;
+                const int most = most_points();
                 // no sub-cells longer than the coarser grid's means had (a finer grid's must not
                 // sample coarser than it)
                 int first = kAutoDensityPoints;
@@ -766,8 +775,10 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // with the means from that start, 9 steps, and 11 on the finest grid (measured)
             const bool means_after_means = auto_points && !trial && coarser_points > 1 && solver.points() == 1 &&
                                            o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated;
+            // (once only from the finest grid's starts at a seam jump: see finest_means_stalled)
+            const bool halving = finest && seam_jump && mid.has_value();
             if ((means_after_means || (trial && o.status != SolveStatus::Converged)) &&
-                rep.newton_iterations < budget) {
+                rep.newton_iterations < budget && !(halving && finest_means_stalled)) {
                 // node values left Newton's fast regime (or failed): the means, as if chosen up front.
                 // On the finest grid at a seam jump, with a grid to insert below it, they end once
                 // max |F| has not halved in kHalvingSteps steps: their Newton converges only
@@ -781,7 +792,17 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                 // (1.1, 1.0, 0.53, 0.073, ...) converged with node values, theta_h 20% off the
                 // mass of rho over its mesh against 4%; that on every grid, seed 7's 210 carried
                 // node values to the finest grid, 5.0% off against 0.85%.
-                const bool halving = finest && seam_jump && mid.has_value();
+                // Where they end so, short of converging, they are not tried from the finest
+                // grid's later starts (those of grids inserted below it): a second stall costs as
+                // many steps as the first, while node values from the next start that fail where
+                // the means would have converged cost a few. Seed 22's case 866,
+                // a sinusoid of height 64 on a 0.227 x 0.459 torus, 70 x 72 nodes: the means stalled
+                // at max|F| 0.06-0.07 from the 36 x 72 grid's mesh (10 steps) and again at 0.059
+                // from the inserted 50 x 72 grid's (9 steps) before node values converged from the
+                // 59 x 72 grid's: 35 finest-grid steps, now 26. Campaign (six seeds of 1000 2-D
+                // cases): the same cases converged; 866 35 -> 26, seed 7's 929 25 -> 19, and
+                // three cases whose means converge from a later start 2-4 steps more (seed 11's
+                // 373 19 -> 22, seed 3's 313 22 -> 26, seed 7's 64 18 -> 20).
                 solver.set_points(means(phi_start));
                 phi = phi_start;
                 s = s_start;
@@ -789,6 +810,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
                                   false, mid.has_value(), halving);
                 rep.newton_iterations += o.iterations;
                 o = finish(o, hist, false, mid.has_value(), halving);
+                if (halving && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated)
+                    finest_means_stalled = true;
             }
             if (mid && o.status != SolveStatus::Converged && o.status != SolveStatus::Stagnated) {
                 // Newton does not get from the last grid's solution to this grid's: a grid between
@@ -913,6 +936,24 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
             // does not reach t = 1.
             const int plain_points = solver.points();
             StrengthPath<D> cont = continue_with_means();
+            if (!finest && !cont.reached && auto_points && solver.points() > 1 && !cont.phi.empty()) {
+                // retest_means: the means' points were tested on the first mesh they were needed
+                // at; continuation that falls short on a grid below the finest is tested again
+                // on its last mesh, whose cells moved towards the feature, and the next grid's
+                // means take at least the points that mesh asks for (sub-cells no longer than
+                // its). Campaign seed 23's case 968, a bump of height 334 a tenth of a cell wide
+                // along y on a 0.203 x 3.41 box, 50 x 20 nodes: 7 points were resolved on the
+                // uniform mesh, continuation with them stalled on every grid below the finest
+                // (150-220 Newton steps each) and the finest grid ran its own, 161 steps; the
+                // last mesh of the 26 x 20 grid's path asks for 15, with which the 36 x 20 grid's
+                // continuation converges and the finest grid in 8. Campaigns (seven seeds of
+                // 1000 2-D cases): the same number converged on each (seed 22 gained 708, lost
+                // 484, whose finest grid's 11-point means stall at max|F| 5e-9), 720 23 -> 21.
+                // (the grid is dropped below: continuation fell short)
+                const int p = solver.points();
+                const int q = solver.converged_points(cont.phi, p, std::max(p, most_points()), kResolvedGap);
+                if (q > p) coarser_sub_cell = std::min(coarser_sub_cell, g.longest_h() / q);
+            }
             this_path = std::move(cont.path);
             if (cont.tangled > 0) rep.tangled_solution = cont.tangled;
             rep.continuation_steps = cont.steps;
@@ -1053,7 +1094,8 @@ MongeAmpereResult<D> solve_on_box(const Grid<D>& grid, const Density& rho, const
         path =
             (rep.converged || !finest) && rep.continuation_steps > 0 ? std::move(this_path) : std::vector<PathPoint>{};
         if (!rep.converged && !finest) {
-            // an unresolved coarse grid: drop it, the next grid starts from the identity
+            // an unresolved coarse grid: drop it, the next grid starts from the identity (with
+            // the means its continuation's last mesh asked for: see retest_means)
             rep.skipped = true;
             have_guess = false;
             predicted_gap = INFINITY;
